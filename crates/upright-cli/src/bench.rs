@@ -1,0 +1,135 @@
+//! `upright bench`: solve-time measurements of the capabilities with speed targets.
+
+use crate::example::{solve_example, Example, ExampleArgs, SchemeArg, SolverArg};
+use clap::{Args, ValueEnum};
+use std::process::ExitCode;
+use upright_ocp::{OcpError, Solution};
+
+/// What to measure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Suite {
+    /// The optimal-control core: eq. 5.4 at N = 50..1600 and the cart-pole at N = 100, 400.
+    Ocp,
+}
+
+/// Arguments of `upright bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The suite.
+    #[arg(value_enum, default_value_t = Suite::Ocp)]
+    pub suite: Suite,
+    /// Solves per case; the median is reported.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    pub repeats: u32,
+    /// NLP solver.
+    #[arg(long, value_enum, default_value_t = SolverArg::Ripopt)]
+    pub solver: SolverArg,
+}
+
+struct Row {
+    name: &'static str,
+    n: u32,
+    iterations: usize,
+    total: f64,
+    setup: f64,
+    eval: f64,
+    solver: f64,
+    objective: f64,
+    status: String,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn measure(problem: Example, n: u32, args: &BenchArgs) -> Result<Row, OcpError> {
+    let ex = ExampleArgs {
+        problem,
+        intervals: n,
+        transcription: SchemeArg::HermiteSimpson,
+        solver: args.solver,
+        umax: 20.0,
+        tied_midpoint_controls: false,
+        tolerance: 1e-8,
+        max_iterations: 1000,
+        json: false,
+        print_level: 0,
+    };
+    let runs: Vec<Solution> = (0..args.repeats)
+        .map(|_| solve_example(&ex))
+        .collect::<Result<_, _>>()?;
+    let pick = |f: fn(&Solution) -> f64| median(runs.iter().map(f).collect());
+    Ok(Row {
+        name: match problem {
+            Example::IocLower => "ioc-lower (eq. 5.4)",
+            Example::CartPole => "cart-pole",
+        },
+        n,
+        iterations: runs[0].iterations,
+        total: pick(|s| s.timings.total_seconds),
+        setup: pick(|s| s.timings.setup_seconds),
+        eval: pick(|s| s.timings.evaluation_seconds),
+        solver: pick(|s| s.timings.solver_seconds),
+        objective: runs[0].objective,
+        status: runs[0].status.to_string(),
+    })
+}
+
+/// Runs `upright bench`.
+pub fn run(args: &BenchArgs) -> Result<ExitCode, OcpError> {
+    let cases = [
+        (Example::IocLower, 50),
+        (Example::IocLower, 100),
+        (Example::IocLower, 400),
+        (Example::IocLower, 1600),
+        (Example::CartPole, 100),
+        (Example::CartPole, 400),
+    ];
+    println!(
+        "Hermite-Simpson, solver {:?}, tolerance 1e-8, median of {} solves",
+        args.solver, args.repeats
+    );
+    println!(
+        "| problem | N | status | iterations | objective | total s | set-up s | derivatives s | solver s | own code % |"
+    );
+    println!("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|");
+    let mut rows = Vec::new();
+    for (p, n) in cases {
+        let r = measure(p, n, args)?;
+        println!(
+            "| {} | {} | {} | {} | {:.7} | {:.4} | {:.4} | {:.4} | {:.4} | {:.1} |",
+            r.name,
+            r.n,
+            r.status,
+            r.iterations,
+            r.objective,
+            r.total,
+            r.setup,
+            r.eval,
+            r.solver,
+            100.0 * (r.setup + r.eval) / r.total
+        );
+        rows.push(r);
+    }
+    let per_iter = |r: &Row| {
+        (
+            (r.setup + r.eval) / r.iterations.max(1) as f64,
+            r.solver / r.iterations.max(1) as f64,
+        )
+    };
+    if let (Some(a), Some(b)) = (
+        rows.iter().find(|r| r.n == 400),
+        rows.iter().find(|r| r.n == 1600),
+    ) {
+        let (oa, sa) = per_iter(a);
+        let (ob, sb) = per_iter(b);
+        println!();
+        println!(
+            "eq. 5.4, N = 400 -> 1600 (4x): own code per iteration x{:.2}, solver per iteration x{:.2}",
+            ob / oa,
+            sb / sa
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,39 @@
+//! `upright`: predict human movement by optimal control.
+
+mod bench;
+mod example;
+mod print;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Predict human movement by optimal control on OpenSim models.
+#[derive(Debug, Parser)]
+#[command(name = "upright", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve one of the built-in known-answer problems.
+    Example(example::ExampleArgs),
+    /// Measure solve times (prints a table; see BENCHMARKS.md).
+    Bench(bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Example(a) => example::run(&a),
+        Command::Bench(a) => bench::run(&a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! NLP backends behind one function: [`solve_nlp`].
+
+#[cfg(feature = "ipopt")]
+mod ipopt_backend;
+mod ripopt_backend;
+
+use crate::error::OcpError;
+use crate::nlp::{Iteration, Nlp, NlpOutcome, NlpStart};
+use crate::settings::{Backend, SolverSettings};
+
+/// A per-iteration callback; returning `false` stops the solve.
+pub type Progress<'a> = &'a mut dyn FnMut(&Iteration) -> bool;
+
+/// Solves `nlp` from `start` with the backend the settings name.
+pub fn solve_nlp(
+    nlp: &dyn Nlp,
+    start: &NlpStart,
+    settings: &SolverSettings,
+    progress: Option<Progress<'_>>,
+) -> Result<NlpOutcome, OcpError> {
+    settings.validate()?;
+    if start.x.len() != nlp.num_variables() {
+        return Err(OcpError::SizeMismatch {
+            what: "initial point".into(),
+            got: start.x.len(),
+            expected: nlp.num_variables(),
+        });
+    }
+    match settings.backend {
+        Backend::Ripopt => Ok(ripopt_backend::solve(nlp, start, settings, progress)),
+        #[cfg(feature = "ipopt")]
+        Backend::Ipopt => ipopt_backend::solve(nlp, start, settings, progress),
+        #[cfg(not(feature = "ipopt"))]
+        Backend::Ipopt => Err(OcpError::BackendUnavailable("ipopt")),
+    }
+}

@@ -1,0 +1,260 @@
+//! Settings of the transcription and of the NLP solve, each validated with a clear message.
+
+use crate::error::OcpError;
+use serde::{Deserialize, Serialize};
+
+/// The collocation scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// Explicit Euler: `x_{i+1} = x_i + h f_i`; left-rectangle quadrature.
+    Euler,
+    /// Trapezoidal: `x_{i+1} = x_i + h/2 (f_i + f_{i+1})`; trapezoidal quadrature.
+    Trapezoidal,
+    /// Hermite-Simpson in separated form (mesh points and midpoints), as Moco transcribes it;
+    /// Simpson quadrature.
+    #[default]
+    HermiteSimpson,
+}
+
+impl Scheme {
+    /// The name used on the command line and in files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Scheme::Euler => "euler",
+            Scheme::Trapezoidal => "trapezoidal",
+            Scheme::HermiteSimpson => "hermite-simpson",
+        }
+    }
+
+    /// Parses a name as written by [`Scheme::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "euler" => Some(Scheme::Euler),
+            "trapezoidal" => Some(Scheme::Trapezoidal),
+            "hermite-simpson" => Some(Scheme::HermiteSimpson),
+            _ => None,
+        }
+    }
+}
+
+/// How controls at Hermite-Simpson midpoints relate to the mesh-point controls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MidpointControls {
+    /// Tied to the mean of the two ends (Moco's default).
+    #[default]
+    Interpolated,
+    /// Free variables.
+    Free,
+}
+
+/// The mesh: where the interval boundaries lie, as fractions of the duration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mesh {
+    /// `n` intervals of equal length.
+    Uniform(usize),
+    /// Interval boundaries as increasing fractions from 0 to 1 (first 0, last 1).
+    Fractions(Vec<f64>),
+}
+
+impl Mesh {
+    /// The boundaries as fractions in `[0, 1]`, checked.
+    pub fn fractions(&self) -> Result<Vec<f64>, OcpError> {
+        match self {
+            Mesh::Uniform(0) => Err(OcpError::InvalidMesh(
+                "zero mesh intervals; at least one is needed".into(),
+            )),
+            Mesh::Uniform(n) => Ok((0..=*n).map(|i| i as f64 / *n as f64).collect()),
+            Mesh::Fractions(f) => {
+                if f.len() < 2 {
+                    return Err(OcpError::InvalidMesh(format!(
+                        "{} fraction(s) given; at least two (0 and 1) are needed",
+                        f.len()
+                    )));
+                }
+                if f[0] != 0.0 || f[f.len() - 1] != 1.0 {
+                    return Err(OcpError::InvalidMesh(format!(
+                        "fractions must start at 0 and end at 1, got {} .. {}",
+                        f[0],
+                        f[f.len() - 1]
+                    )));
+                }
+                for (i, w) in f.windows(2).enumerate() {
+                    if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
+                        return Err(OcpError::InvalidMesh(format!(
+                            "fractions must increase strictly: entry {} is {} and entry {} is {}",
+                            i,
+                            w[0],
+                            i + 1,
+                            w[1]
+                        )));
+                    }
+                }
+                Ok(f.clone())
+            }
+        }
+    }
+}
+
+/// Settings of a transcription (fixed at set-up).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TranscriptionSettings {
+    /// Collocation scheme.
+    pub scheme: Scheme,
+    /// Mesh.
+    pub mesh: Mesh,
+    /// Midpoint controls (Hermite-Simpson only).
+    pub midpoint_controls: MidpointControls,
+    /// Also enforce path constraints at Hermite-Simpson midpoints (Moco: off by default).
+    pub path_constraints_at_midpoints: bool,
+}
+
+impl TranscriptionSettings {
+    /// The given scheme on `n` uniform intervals, other settings default.
+    pub fn new(scheme: Scheme, n: usize) -> Self {
+        Self {
+            scheme,
+            mesh: Mesh::Uniform(n),
+            midpoint_controls: MidpointControls::Interpolated,
+            path_constraints_at_midpoints: false,
+        }
+    }
+}
+
+/// Which NLP solver runs the transcribed problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Backend {
+    /// The pure-Rust interior-point solver `ripopt` (default, always available).
+    #[default]
+    Ripopt,
+    /// IPOPT through its C interface (cargo feature `ipopt`).
+    Ipopt,
+}
+
+impl Backend {
+    /// The name used on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Backend::Ripopt => "ripopt",
+            Backend::Ipopt => "ipopt",
+        }
+    }
+
+    /// Parses a name.
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "ripopt" => Some(Backend::Ripopt),
+            "ipopt" => Some(Backend::Ipopt),
+            _ => None,
+        }
+    }
+}
+
+/// How the Hessian of the Lagrangian is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HessianMode {
+    /// Exact, from second-order dual numbers.
+    #[default]
+    Exact,
+    /// Limited-memory BFGS approximation by the solver.
+    LimitedMemory,
+}
+
+/// Settings of one NLP solve (may change between solves of one transcription).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverSettings {
+    /// Backend.
+    pub backend: Backend,
+    /// Convergence tolerance (scaled KKT error).
+    pub tolerance: f64,
+    /// Tolerance on the constraint violation for convergence.
+    pub constraint_tolerance: f64,
+    /// Maximum number of iterations.
+    pub max_iterations: usize,
+    /// Maximum wall time of the solve, seconds.
+    pub max_wall_seconds: f64,
+    /// Solver print level (0 silent; 5 one line per iteration).
+    pub print_level: u8,
+    /// Hessian.
+    pub hessian: HessianMode,
+    /// Start the constraint multipliers from a least-squares estimate (IPOPT's habit) instead
+    /// of zero. Off by default: on the shipped collocation problems zero multipliers took
+    /// fewer iterations (see BENCHMARKS.md).
+    pub least_squares_multipliers: bool,
+    /// Violation above which a stop without convergence counts as "infeasible (suspected)".
+    pub infeasibility_threshold: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            backend: Backend::Ripopt,
+            tolerance: 1e-8,
+            constraint_tolerance: 1e-8,
+            max_iterations: 1000,
+            max_wall_seconds: 600.0,
+            print_level: 0,
+            hessian: HessianMode::Exact,
+            infeasibility_threshold: 1e-4,
+            least_squares_multipliers: false,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// Checks every field, naming the first one out of range.
+    pub fn validate(&self) -> Result<(), OcpError> {
+        let pos = |name: &'static str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(OcpError::InvalidSetting {
+                    name,
+                    value: v.to_string(),
+                    accepted: "a finite number greater than zero",
+                })
+            }
+        };
+        pos("tolerance", self.tolerance)?;
+        pos("constraint_tolerance", self.constraint_tolerance)?;
+        pos("max_wall_seconds", self.max_wall_seconds)?;
+        pos("infeasibility_threshold", self.infeasibility_threshold)?;
+        if self.max_iterations == 0 {
+            return Err(OcpError::InvalidSetting {
+                name: "max_iterations",
+                value: "0".into(),
+                accepted: "at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mesh_checks() {
+        assert!(Mesh::Uniform(0).fractions().is_err());
+        assert_eq!(Mesh::Uniform(2).fractions().unwrap(), vec![0.0, 0.5, 1.0]);
+        assert!(Mesh::Fractions(vec![0.0, 0.6, 0.4, 1.0])
+            .fractions()
+            .is_err());
+        assert!(Mesh::Fractions(vec![0.1, 1.0]).fractions().is_err());
+        assert!(Mesh::Fractions(vec![0.0, 0.3, 1.0]).fractions().is_ok());
+    }
+
+    #[test]
+    fn settings_checks() {
+        let mut s = SolverSettings::default();
+        assert!(s.validate().is_ok());
+        s.tolerance = -1.0;
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("tolerance"), "{e}");
+    }
+}
