@@ -792,7 +792,11 @@ impl<F: OcpFunctions> Transcription<F> {
                 d.np
             )));
         }
-        if guess.times.windows(2).any(|w| w[1].is_nan() || w[0].is_nan() || w[1] < w[0]) {
+        if guess
+            .times
+            .windows(2)
+            .any(|w| w[1].is_nan() || w[0].is_nan() || w[1] < w[0])
+        {
             return Err(OcpError::InvalidGuess(
                 "guess times must be finite and non-decreasing".into(),
             ));

@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 use upright_ocp::problems::{cart_pole, ioc_lower};
 use upright_ocp::{
-    Backend, HessianMode, Iteration, MidpointControls, Ocp, OcpFunctions, OcpSpec, Scheme,
-    Solution, SolveStatus, SolverSettings, Transcription, TranscriptionSettings,
+    Backend, HessianMode, Iteration, MidpointControls, NlpStart, Ocp, OcpFunctions, OcpSpec,
+    Scheme, Solution, SolveStatus, SolverSettings, Transcription, TranscriptionSettings,
 };
 
 /// Relative difference.
@@ -89,7 +89,13 @@ fn cart_pole_matches_reference() {
 fn warm_start_needs_fewer_iterations() {
     let t = cart_pole_100();
     let cold = t.solve(&cart_pole::guess(), &ipopt()).expect("solves");
-    assert_eq!(cold.status, SolveStatus::Optimal);
+    assert_eq!(
+        cold.status,
+        SolveStatus::Optimal,
+        "{} after {} iterations",
+        cold.backend_status,
+        cold.iterations
+    );
     let warm = t
         .solve_from(cold.warm_start(), &ipopt(), None, 0.0)
         .expect("solves");
@@ -110,7 +116,13 @@ fn warm_start_after_a_weight_change_needs_fewer_iterations() {
     // As in a bilevel loop: the upper level changes the weights and re-solves.
     let mut t = ioc_lower_100();
     let first = t.solve(&ioc_lower::guess(), &ipopt()).expect("solves");
-    assert_eq!(first.status, SolveStatus::Optimal);
+    assert_eq!(
+        first.status,
+        SolveStatus::Optimal,
+        "{} after {} iterations",
+        first.backend_status,
+        first.iterations
+    );
     t.set_weights(&[0.12, 0.18, 0.3, 0.4], &[])
         .expect("four weights");
     let cold = t.solve(&ioc_lower::guess(), &ipopt()).expect("solves");
@@ -119,8 +131,20 @@ fn warm_start_after_a_weight_change_needs_fewer_iterations() {
         .expect("solves");
     report("ioc-lower new weights cold", &cold);
     report("ioc-lower new weights warm", &warm);
-    assert_eq!(cold.status, SolveStatus::Optimal);
-    assert_eq!(warm.status, SolveStatus::Optimal);
+    assert_eq!(
+        cold.status,
+        SolveStatus::Optimal,
+        "{} after {} iterations",
+        cold.backend_status,
+        cold.iterations
+    );
+    assert_eq!(
+        warm.status,
+        SolveStatus::Optimal,
+        "{} after {} iterations",
+        warm.backend_status,
+        warm.iterations
+    );
     assert!(rel(warm.objective, cold.objective) < 1e-6);
     assert!(
         warm.iterations < cold.iterations,
@@ -133,15 +157,7 @@ fn warm_start_after_a_weight_change_needs_fewer_iterations() {
 #[test]
 fn progress_sees_every_iteration_and_can_stop() {
     let t = cart_pole_100();
-    let start = t
-        .solve(
-            &cart_pole::guess(),
-            &SolverSettings {
-                max_iterations: 1,
-                ..ipopt()
-            },
-        )
-        .expect("solves");
+    let x = t.initial_point(&cart_pole::guess()).expect("guess fits");
     let mut seen = Vec::new();
     let mut stop_after_three = |it: &Iteration| {
         seen.push(it.iteration);
@@ -149,8 +165,8 @@ fn progress_sees_every_iteration_and_can_stop() {
     };
     let s = t
         .solve_from(
-            &upright_ocp::NlpStart {
-                x: start.warm_start().x.clone(),
+            &NlpStart {
+                x,
                 multipliers: None,
             },
             &ipopt(),
@@ -252,4 +268,23 @@ fn infeasible_cart_pole_is_not_reported_as_converged() {
         s.backend_status
     );
     assert!(s.max_violation > 1e-3);
+}
+
+#[test]
+fn least_squares_multiplier_start_also_converges() {
+    let settings = SolverSettings {
+        least_squares_multipliers: true,
+        ..ipopt()
+    };
+    let a = ioc_lower_100()
+        .solve(&ioc_lower::guess(), &settings)
+        .expect("solves");
+    let b = cart_pole_100()
+        .solve(&cart_pole::guess(), &settings)
+        .expect("solves");
+    report("ioc-lower least-squares multipliers", &a);
+    report("cart-pole least-squares multipliers", &b);
+    assert_eq!(a.status, SolveStatus::Optimal, "{}", a.backend_status);
+    assert_eq!(b.status, SolveStatus::Optimal, "{}", b.backend_status);
+    assert!(rel(a.objective, 15.7620287) < 1e-6 && rel(b.objective, 58.8076675) < 1e-6);
 }

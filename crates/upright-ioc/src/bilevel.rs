@@ -1,0 +1,227 @@
+//! The bilevel loop: the upper level proposes weights, the lower level (supplied by the
+//! caller) predicts and scores them; evaluations run in parallel batches, warm-start from the
+//! nearest weights already evaluated, are appended to a CSV history as they finish, and a
+//! killed run restarts from that history.
+
+use crate::bayes::{BayesOpt, BayesSettings};
+use crate::simplex::{from_simplex, to_simplex};
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+/// What one lower-level solve returned.
+#[derive(Debug, Clone)]
+pub struct LowerOutcome<W> {
+    /// The upper-level loss, or `None` when the lower level failed.
+    pub loss: Option<f64>,
+    /// Lower-level status text.
+    pub status: String,
+    /// Lower-level iterations.
+    pub iterations: usize,
+    /// Warm-start data for later solves at nearby weights.
+    pub warm: Option<W>,
+}
+
+/// A lower level: predicts the motion for given weights and measures its loss.
+pub trait LowerLevel: Sync {
+    /// Warm-start data (for example the NLP point and multipliers).
+    type Warm: Clone + Send + Sync;
+    /// Number of weights.
+    fn num_weights(&self) -> usize;
+    /// Solves with `weights` (on the simplex), starting from `warm` when given.
+    fn solve(&self, weights: &[f64], warm: Option<&Self::Warm>) -> LowerOutcome<Self::Warm>;
+}
+
+/// One evaluation of the upper level, as written to the history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// Weights.
+    pub weights: Vec<f64>,
+    /// Loss (the penalty when the lower level failed).
+    pub loss: f64,
+    /// Lower-level status.
+    pub status: String,
+    /// Lower-level iterations.
+    pub iterations: usize,
+    /// Wall time of the lower-level solve (s).
+    pub seconds: f64,
+}
+
+/// Settings of a bilevel run.
+#[derive(Debug, Clone)]
+pub struct BilevelSettings {
+    /// Bayesian optimiser settings.
+    pub bayes: BayesSettings,
+    /// Lower-level solves in all.
+    pub budget: usize,
+    /// Solves per batch, run in parallel.
+    pub batch: usize,
+    /// Loss given to a failed lower-level solve.
+    pub failure_loss: f64,
+    /// Print one progress line per evaluation to stderr.
+    pub progress: bool,
+}
+
+/// The result of a bilevel run.
+#[derive(Debug, Clone)]
+pub struct BilevelResult {
+    /// Every evaluation in order.
+    pub history: Vec<Evaluation>,
+    /// Best weights found.
+    pub best_weights: Vec<f64>,
+    /// Their loss.
+    pub best_loss: f64,
+    /// Wall time of the run (s).
+    pub seconds: f64,
+}
+
+fn read_history(path: &Path, d: usize) -> Vec<Evaluation> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    text.lines()
+        .skip(1)
+        .filter_map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            if f.len() != d + 4 {
+                return None;
+            }
+            let w: Option<Vec<f64>> = f[..d].iter().map(|s| s.parse().ok()).collect();
+            Some(Evaluation {
+                weights: w?,
+                loss: f[d].parse().ok()?,
+                status: f[d + 1].to_string(),
+                iterations: f[d + 2].parse().ok()?,
+                seconds: f[d + 3].parse().ok()?,
+            })
+        })
+        .collect()
+}
+
+fn append(path: Option<&Path>, d: usize, e: &Evaluation) -> std::io::Result<()> {
+    let Some(path) = path else { return Ok(()) };
+    let new = !path.exists();
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)?;
+    if new {
+        let names: Vec<String> = (1..=d).map(|i| format!("w{i}")).collect();
+        writeln!(f, "{},loss,status,iterations,seconds", names.join(","))?;
+    }
+    let w: Vec<String> = e.weights.iter().map(|v| format!("{v:.17e}")).collect();
+    writeln!(
+        f,
+        "{},{:.17e},{},{},{:.6}",
+        w.join(","),
+        e.loss,
+        e.status,
+        e.iterations,
+        e.seconds
+    )
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Runs Bayesian optimisation over the weight simplex with `lower` as the lower level.
+/// With `history`, evaluations already in the file are reused (and not repeated) and new
+/// ones appended as they finish.
+pub fn run<L: LowerLevel>(
+    lower: &L,
+    settings: &BilevelSettings,
+    history: Option<&Path>,
+) -> std::io::Result<BilevelResult> {
+    let start = Instant::now();
+    let d = lower.num_weights();
+    let mut bo = BayesOpt::new(d - 1, settings.bayes.clone());
+    let done = history.map(|p| read_history(p, d)).unwrap_or_default();
+    let mut evaluations: Vec<Evaluation> = Vec::new();
+    let mut warm: Vec<(Vec<f64>, L::Warm)> = Vec::new();
+    // Replay: the optimiser proposes the same points for the same seed and data.
+    let mut replay = done.into_iter();
+    while evaluations.len() < settings.budget {
+        let q = settings
+            .batch
+            .max(1)
+            .min(settings.budget - evaluations.len());
+        let proposals = bo.ask(q);
+        let weights: Vec<Vec<f64>> = proposals.iter().map(|u| to_simplex(u)).collect();
+        let mut results: Vec<Option<Evaluation>> = vec![None; q];
+        for r in results.iter_mut() {
+            *r = replay.next();
+        }
+        let pending: Vec<usize> = (0..q).filter(|&i| results[i].is_none()).collect();
+        let outcomes: Vec<(usize, LowerOutcome<L::Warm>, f64)> = std::thread::scope(|s| {
+            let handles: Vec<_> = pending
+                .iter()
+                .map(|&i| {
+                    let w = &weights[i];
+                    let near = warm
+                        .iter()
+                        .min_by(|a, b| distance(&a.0, w).total_cmp(&distance(&b.0, w)))
+                        .map(|p| &p.1);
+                    s.spawn(move || {
+                        let t = Instant::now();
+                        let o = lower.solve(w, near);
+                        (i, o, t.elapsed().as_secs_f64())
+                    })
+                })
+                .collect();
+            handles.into_iter().filter_map(|h| h.join().ok()).collect()
+        });
+        for (i, o, secs) in outcomes {
+            let e = Evaluation {
+                weights: weights[i].clone(),
+                loss: o.loss.unwrap_or(settings.failure_loss),
+                status: o.status,
+                iterations: o.iterations,
+                seconds: secs,
+            };
+            append(history, d, &e)?;
+            if let Some(wm) = o.warm {
+                warm.push((weights[i].clone(), wm));
+            }
+            results[i] = Some(e);
+        }
+        for (i, r) in results.into_iter().enumerate() {
+            let e = r.unwrap_or(Evaluation {
+                weights: weights[i].clone(),
+                loss: settings.failure_loss,
+                status: "crashed".into(),
+                iterations: 0,
+                seconds: 0.0,
+            });
+            bo.tell(from_simplex(&e.weights), e.loss);
+            evaluations.push(e);
+            if settings.progress {
+                let best = bo.best().map_or(f64::NAN, |(_, b)| b);
+                let last = &evaluations[evaluations.len() - 1];
+                eprintln!(
+                    "evaluation {:>4}/{}  loss {:.4e}  best {:.4e}  {} in {:.3} s",
+                    evaluations.len(),
+                    settings.budget,
+                    last.loss,
+                    best,
+                    last.status,
+                    last.seconds
+                );
+            }
+        }
+    }
+    let best = evaluations
+        .iter()
+        .min_by(|a, b| a.loss.total_cmp(&b.loss))
+        .cloned();
+    Ok(BilevelResult {
+        best_weights: best.as_ref().map(|e| e.weights.clone()).unwrap_or_default(),
+        best_loss: best.map_or(f64::INFINITY, |e| e.loss),
+        history: evaluations,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
