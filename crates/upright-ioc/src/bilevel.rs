@@ -47,6 +47,30 @@ pub struct Evaluation {
     pub seconds: f64,
 }
 
+/// What the Gaussian process models: a monotone transform of the loss (same minimiser).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Surrogate {
+    /// The loss itself.
+    Identity,
+    /// The squared loss (default): a root-mean-square loss has a cone at a zero-loss
+    /// minimum, which a Gaussian process fits badly; its square is a smooth bowl.
+    #[default]
+    Square,
+    /// The logarithm of the loss.
+    Log,
+}
+
+impl Surrogate {
+    /// The modelled value of `loss`.
+    pub fn apply(&self, loss: f64) -> f64 {
+        match self {
+            Surrogate::Identity => loss,
+            Surrogate::Square => loss * loss,
+            Surrogate::Log => (loss + 1e-12).ln(),
+        }
+    }
+}
+
 /// Settings of a bilevel run.
 #[derive(Debug, Clone)]
 pub struct BilevelSettings {
@@ -58,6 +82,8 @@ pub struct BilevelSettings {
     pub batch: usize,
     /// Loss given to a failed lower-level solve.
     pub failure_loss: f64,
+    /// What the optimiser models.
+    pub surrogate: Surrogate,
     /// Print one progress line per evaluation to stderr.
     pub progress: bool,
 }
@@ -197,10 +223,13 @@ pub fn run<L: LowerLevel>(
                 iterations: 0,
                 seconds: 0.0,
             });
-            bo.tell(from_simplex(&e.weights), e.loss);
+            bo.tell(from_simplex(&e.weights), settings.surrogate.apply(e.loss));
             evaluations.push(e);
             if settings.progress {
-                let best = bo.best().map_or(f64::NAN, |(_, b)| b);
+                let best = evaluations
+                    .iter()
+                    .map(|e| e.loss)
+                    .fold(f64::INFINITY, f64::min);
                 let last = &evaluations[evaluations.len() - 1];
                 eprintln!(
                     "evaluation {:>4}/{}  loss {:.4e}  best {:.4e}  {} in {:.3} s",

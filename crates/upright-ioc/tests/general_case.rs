@@ -20,6 +20,7 @@ fn bilevel_loop_improves_and_restarts() {
         budget: 40,
         batch: 2,
         failure_loss: 10.0,
+        surrogate: Default::default(),
         progress: false,
     };
     let dir = std::env::temp_dir().join(format!("upright-ioc-test-{}", std::process::id()));

@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 use upright_ocp::problems::{cart_pole, ioc_lower};
 use upright_ocp::{
-    Backend, HessianMode, Iteration, MidpointControls, NlpStart, Ocp, OcpFunctions, OcpSpec,
-    Scheme, Solution, SolveStatus, SolverSettings, Transcription, TranscriptionSettings,
+    Backend, BackendStop, HessianMode, Iteration, MidpointControls, NlpStart, Ocp, OcpFunctions,
+    OcpSpec, Scheme, Solution, SolveStatus, SolverSettings, Transcription, TranscriptionSettings,
 };
 
 /// Relative difference.
@@ -287,4 +287,269 @@ fn least_squares_multiplier_start_also_converges() {
     assert_eq!(a.status, SolveStatus::Optimal, "{}", a.backend_status);
     assert_eq!(b.status, SolveStatus::Optimal, "{}", b.backend_status);
     assert!(rel(a.objective, 15.7620287) < 1e-6 && rel(b.objective, 58.8076675) < 1e-6);
+}
+
+/// How the test NLP misbehaves, if at all.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Fault {
+    None,
+    /// The gradient panics (must not unwind into IPOPT).
+    PanicInGradient,
+    /// The objective is never finite.
+    NanObjective,
+}
+
+/// Hock-Schittkowski problem 71 (IPOPT's own example), written against the `Nlp` trait:
+/// `min x1 x4 (x1 + x2 + x3) + x3` s.t. `x1 x2 x3 x4 >= 25`, `Σ xi² = 40`, `1 <= x <= 5`.
+struct Hs071 {
+    jac: (Vec<usize>, Vec<usize>),
+    hess: (Vec<usize>, Vec<usize>),
+    fault: Fault,
+}
+
+impl Hs071 {
+    fn new(fault: Fault) -> Self {
+        let mut hess = (Vec::new(), Vec::new());
+        for r in 0..4 {
+            for c in 0..=r {
+                hess.0.push(r);
+                hess.1.push(c);
+            }
+        }
+        Self {
+            jac: (vec![0, 0, 0, 0, 1, 1, 1, 1], vec![0, 1, 2, 3, 0, 1, 2, 3]),
+            hess,
+            fault,
+        }
+    }
+}
+
+impl upright_ocp::Nlp for Hs071 {
+    fn num_variables(&self) -> usize {
+        4
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        lower.fill(1.0);
+        upper.fill(5.0);
+    }
+    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        lower.copy_from_slice(&[25.0, 40.0]);
+        upper.copy_from_slice(&[f64::INFINITY, 40.0]);
+    }
+    fn objective(&self, x: &[f64]) -> Option<f64> {
+        if self.fault == Fault::NanObjective {
+            return None;
+        }
+        Some(x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2])
+    }
+    fn gradient(&self, x: &[f64], grad: &mut [f64]) -> bool {
+        if self.fault == Fault::PanicInGradient {
+            panic!("gradient panics on purpose");
+        }
+        grad[0] = x[3] * (2.0 * x[0] + x[1] + x[2]);
+        grad[1] = x[0] * x[3];
+        grad[2] = x[0] * x[3] + 1.0;
+        grad[3] = x[0] * (x[0] + x[1] + x[2]);
+        true
+    }
+    fn constraints(&self, x: &[f64], g: &mut [f64]) -> bool {
+        g[0] = x.iter().product();
+        g[1] = x.iter().map(|v| v * v).sum();
+        true
+    }
+    fn jacobian_structure(&self) -> (&[usize], &[usize]) {
+        (&self.jac.0, &self.jac.1)
+    }
+    fn jacobian_values(&self, x: &[f64], vals: &mut [f64]) -> bool {
+        let p: f64 = x.iter().product();
+        for j in 0..4 {
+            vals[j] = p / x[j];
+            vals[4 + j] = 2.0 * x[j];
+        }
+        true
+    }
+    fn hessian_structure(&self) -> (&[usize], &[usize]) {
+        (&self.hess.0, &self.hess.1)
+    }
+    fn hessian_values(&self, x: &[f64], obj_factor: f64, lambda: &[f64], vals: &mut [f64]) -> bool {
+        let (s, l1, l2) = (obj_factor, lambda[0], lambda[1]);
+        // Lower triangle row by row: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2) (3,0) (3,1) (3,2) (3,3).
+        vals[0] = s * 2.0 * x[3] + 2.0 * l2;
+        vals[1] = s * x[3] + l1 * x[2] * x[3];
+        vals[2] = 2.0 * l2;
+        vals[3] = s * x[3] + l1 * x[1] * x[3];
+        vals[4] = l1 * x[0] * x[3];
+        vals[5] = 2.0 * l2;
+        vals[6] = s * (2.0 * x[0] + x[1] + x[2]) + l1 * x[1] * x[2];
+        vals[7] = s * x[0] + l1 * x[0] * x[2];
+        vals[8] = s * x[0] + l1 * x[0] * x[1];
+        vals[9] = 2.0 * l2;
+        true
+    }
+}
+
+fn hs071_start() -> NlpStart {
+    NlpStart {
+        x: vec![1.0, 5.0, 5.0, 1.0],
+        multipliers: None,
+    }
+}
+
+#[test]
+fn hs071_agrees_with_ripopt_including_multipliers() {
+    let nlp = Hs071::new(Fault::None);
+    let a = upright_ocp::solve_nlp(&nlp, &hs071_start(), &ipopt(), None).expect("solves");
+    let b = upright_ocp::solve_nlp(&nlp, &hs071_start(), &SolverSettings::default(), None)
+        .expect("solves");
+    eprintln!("hs071 ipopt: {a:?}\nhs071 ripopt: {b:?}");
+    assert_eq!(a.stop, BackendStop::Optimal, "{}", a.backend_status);
+    assert!(
+        rel(a.objective, 17.0140173) < 1e-7,
+        "objective {}",
+        a.objective
+    );
+    for (p, q) in a.x.iter().zip(&b.x) {
+        assert!((p - q).abs() < 1e-6, "x {:?} vs {:?}", a.x, b.x);
+    }
+    // One sign convention (L = f + λᵀg, bound multipliers non-negative) in both backends.
+    let pairs = [
+        (&a.multipliers.constraints, &b.multipliers.constraints),
+        (&a.multipliers.lower_bounds, &b.multipliers.lower_bounds),
+        (&a.multipliers.upper_bounds, &b.multipliers.upper_bounds),
+    ];
+    for (p, q) in pairs {
+        for (u, v) in p.iter().zip(q.iter()) {
+            assert!((u - v).abs() < 1e-5, "multipliers {p:?} vs {q:?}");
+        }
+    }
+    assert!(
+        a.multipliers.lower_bounds[0] > 1.0,
+        "x1 sits on its lower bound"
+    );
+}
+
+#[test]
+fn hs071_warm_start_from_its_solution_is_quick() {
+    let nlp = Hs071::new(Fault::None);
+    let cold = upright_ocp::solve_nlp(&nlp, &hs071_start(), &ipopt(), None).expect("solves");
+    let start = NlpStart {
+        x: cold.x.clone(),
+        multipliers: Some(cold.multipliers.clone()),
+    };
+    let warm = upright_ocp::solve_nlp(&nlp, &start, &ipopt(), None).expect("solves");
+    assert_eq!(warm.stop, BackendStop::Optimal, "{}", warm.backend_status);
+    assert!(
+        warm.iterations < cold.iterations,
+        "warm {} vs cold {}",
+        warm.iterations,
+        cold.iterations
+    );
+}
+
+#[test]
+fn a_panicking_callback_does_not_cross_into_ipopt() {
+    let nlp = Hs071::new(Fault::PanicInGradient);
+    let out = upright_ocp::solve_nlp(&nlp, &hs071_start(), &ipopt(), None).expect("returns");
+    eprintln!(
+        "panicking gradient: {} -> {:?}",
+        out.backend_status, out.stop
+    );
+    assert!(!matches!(
+        out.stop,
+        BackendStop::Optimal | BackendStop::Acceptable
+    ));
+}
+
+#[test]
+fn a_failing_objective_is_an_evaluation_error() {
+    let nlp = Hs071::new(Fault::NanObjective);
+    let out = upright_ocp::solve_nlp(&nlp, &hs071_start(), &ipopt(), None).expect("returns");
+    eprintln!(
+        "failing objective: {} -> {:?}",
+        out.backend_status, out.stop
+    );
+    assert_eq!(
+        out.stop,
+        BackendStop::EvaluationError,
+        "{}",
+        out.backend_status
+    );
+}
+
+/// HS071 whose objective runs a whole inner IPOPT solve, as a bilevel upper level would.
+struct Nested(Hs071);
+
+impl upright_ocp::Nlp for Nested {
+    fn num_variables(&self) -> usize {
+        self.0.num_variables()
+    }
+    fn num_constraints(&self) -> usize {
+        self.0.num_constraints()
+    }
+    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        self.0.variable_bounds(lower, upper)
+    }
+    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        self.0.constraint_bounds(lower, upper)
+    }
+    fn objective(&self, x: &[f64]) -> Option<f64> {
+        let inner = upright_ocp::solve_nlp(&self.0, &hs071_start(), &ipopt(), None).ok()?;
+        (inner.stop == BackendStop::Optimal).then(|| self.0.objective(x))?
+    }
+    fn gradient(&self, x: &[f64], grad: &mut [f64]) -> bool {
+        self.0.gradient(x, grad)
+    }
+    fn constraints(&self, x: &[f64], g: &mut [f64]) -> bool {
+        self.0.constraints(x, g)
+    }
+    fn jacobian_structure(&self) -> (&[usize], &[usize]) {
+        self.0.jacobian_structure()
+    }
+    fn jacobian_values(&self, x: &[f64], vals: &mut [f64]) -> bool {
+        self.0.jacobian_values(x, vals)
+    }
+    fn hessian_structure(&self) -> (&[usize], &[usize]) {
+        self.0.hessian_structure()
+    }
+    fn hessian_values(&self, x: &[f64], obj_factor: f64, lambda: &[f64], vals: &mut [f64]) -> bool {
+        self.0.hessian_values(x, obj_factor, lambda, vals)
+    }
+}
+
+#[test]
+fn a_solve_inside_a_callback_does_not_deadlock() {
+    let nlp = Nested(Hs071::new(Fault::None));
+    let out = upright_ocp::solve_nlp(&nlp, &hs071_start(), &ipopt(), None).expect("solves");
+    assert_eq!(out.stop, BackendStop::Optimal, "{}", out.backend_status);
+    assert!(rel(out.objective, 17.0140173) < 1e-7);
+}
+
+#[test]
+fn solves_from_many_threads_agree() {
+    let results: Vec<f64> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..4)
+            .map(|_| {
+                s.spawn(|| {
+                    let s = cart_pole_100()
+                        .solve(&cart_pole::guess(), &ipopt())
+                        .expect("solves");
+                    assert_eq!(s.status, SolveStatus::Optimal, "{}", s.backend_status);
+                    s.objective
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("no panic"))
+            .collect()
+    });
+    for v in &results {
+        assert_eq!(
+            *v, results[0],
+            "identical problems give identical answers: {results:?}"
+        );
+    }
 }
