@@ -3,7 +3,43 @@
 use crate::example::{solve_example, Example, ExampleArgs, SchemeArg, SolverArg};
 use clap::{Args, ValueEnum};
 use std::process::ExitCode;
-use upright_ocp::{OcpError, Solution};
+use std::time::Instant;
+use upright_ocp::problems::ioc_lower;
+use upright_ocp::{
+    MidpointControls, Nlp, Ocp, OcpError, Scheme, Solution, SolverSettings, Transcription,
+    TranscriptionSettings,
+};
+
+/// Seconds for one full derivative evaluation (constraints, gradient, Jacobian, Hessian) of
+/// eq. 5.4 at its solution, averaged over `reps` evaluations at fresh points.
+fn evaluation_seconds(n: usize, reps: usize) -> Result<f64, OcpError> {
+    let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, n);
+    ts.midpoint_controls = MidpointControls::Free;
+    let t = Transcription::new(
+        Ocp::new(
+            ioc_lower::spec(ioc_lower::TRUE_WEIGHTS),
+            ioc_lower::IocLower,
+        )?,
+        ts,
+    )?;
+    let sol = t.solve(&ioc_lower::guess(), &SolverSettings::default())?;
+    let mut x = sol.warm_start().x.clone();
+    let (nv, m) = (Nlp::num_variables(&t), Nlp::num_constraints(&t));
+    let (mut g, mut c) = (vec![0.0; nv], vec![0.0; m]);
+    let mut jv = vec![0.0; t.jacobian_structure().0.len()];
+    let mut hv = vec![0.0; t.hessian_structure().0.len()];
+    let lambda = vec![0.5; m];
+    let start = Instant::now();
+    for r in 0..reps {
+        // A new point each time, so no cached values are reused.
+        x[0] += 1e-9 * (r + 1) as f64;
+        t.constraints(&x, &mut c);
+        t.gradient(&x, &mut g);
+        t.jacobian_values(&x, &mut jv);
+        t.hessian_values(&x, 1.0, &lambda, &mut hv);
+    }
+    Ok(start.elapsed().as_secs_f64() / reps as f64)
+}
 
 /// What to measure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -112,23 +148,33 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, OcpError> {
         );
         rows.push(r);
     }
-    let per_iter = |r: &Row| {
-        (
-            (r.setup + r.eval) / r.iterations.max(1) as f64,
-            r.solver / r.iterations.max(1) as f64,
-        )
-    };
+    println!();
+    println!(
+        "Own code alone: one evaluation of constraints + gradient + Jacobian + Hessian of eq. 5.4"
+    );
+    println!("| N | grid points | evaluation µs | µs per point |");
+    println!("|---:|---:|---:|---:|");
+    let mut per = Vec::new();
+    for n in [100usize, 400, 1600] {
+        let secs = evaluation_seconds(n, 50)?;
+        let pts = 2 * n + 1;
+        println!(
+            "| {n} | {pts} | {:.1} | {:.3} |",
+            secs * 1e6,
+            secs * 1e6 / pts as f64
+        );
+        per.push(secs);
+    }
+    let solver_per_iter = |r: &Row| r.solver / r.iterations.max(1) as f64;
     if let (Some(a), Some(b)) = (
         rows.iter().find(|r| r.n == 400),
         rows.iter().find(|r| r.n == 1600),
     ) {
-        let (oa, sa) = per_iter(a);
-        let (ob, sb) = per_iter(b);
         println!();
         println!(
-            "eq. 5.4, N = 400 -> 1600 (4x): own code per iteration x{:.2}, solver per iteration x{:.2}",
-            ob / oa,
-            sb / sa
+            "eq. 5.4, N = 400 -> 1600 (4x): own code per evaluation x{:.2}, solver per iteration x{:.2}",
+            per[2] / per[1],
+            solver_per_iter(b) / solver_per_iter(a)
         );
     }
     Ok(ExitCode::SUCCESS)

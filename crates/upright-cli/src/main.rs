@@ -2,6 +2,7 @@
 
 mod bench;
 mod example;
+mod model;
 mod print;
 
 use clap::{Parser, Subcommand};
@@ -21,13 +22,19 @@ enum Command {
     Example(example::ExampleArgs),
     /// Measure solve times (prints a table; see BENCHMARKS.md).
     Bench(bench::BenchArgs),
+    /// Inspect an OpenSim model: `info`, `inverse-dynamics`.
+    Model(model::ModelArgs),
 }
+
+/// Any error a subcommand reports.
+pub type CliError = Box<dyn std::error::Error>;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Example(a) => example::run(&a),
-        Command::Bench(a) => bench::run(&a),
+        Command::Example(a) => example::run(&a).map_err(CliError::from),
+        Command::Bench(a) => bench::run(&a).map_err(CliError::from),
+        Command::Model(a) => model::run(&a),
     };
     match result {
         Ok(code) => code,

@@ -21,8 +21,9 @@ pub(crate) struct PatternBuilder {
     pub rows: Vec<usize>,
     /// Column of each slot.
     pub cols: Vec<usize>,
-    /// Slot of each contribution, in emission order.
-    pub recipe: Vec<usize>,
+    /// Slot of each contribution, in emission order (u32 halves the memory traffic of
+    /// every evaluation against usize).
+    pub recipe: Vec<u32>,
 }
 
 impl Sink for PatternBuilder {
@@ -33,7 +34,7 @@ impl Sink for PatternBuilder {
             self.rows.push(row);
             self.cols.push(col);
         }
-        self.recipe.push(slot);
+        self.recipe.push(u32::try_from(slot).unwrap_or(u32::MAX));
     }
 }
 
@@ -42,7 +43,7 @@ impl Sink for PatternBuilder {
 pub(crate) struct Pattern {
     pub rows: Vec<usize>,
     pub cols: Vec<usize>,
-    pub recipe: Vec<usize>,
+    pub recipe: Vec<u32>,
 }
 
 impl From<PatternBuilder> for Pattern {
@@ -58,7 +59,7 @@ impl From<PatternBuilder> for Pattern {
 /// Adds contributions into value slots following a recorded recipe.
 pub(crate) struct ValueWriter<'a> {
     vals: &'a mut [f64],
-    recipe: &'a [usize],
+    recipe: &'a [u32],
     pos: usize,
 }
 
@@ -82,7 +83,7 @@ impl<'a> ValueWriter<'a> {
 impl Sink for ValueWriter<'_> {
     #[inline]
     fn put(&mut self, _row: usize, _col: usize, value: f64) {
-        self.vals[self.recipe[self.pos]] += value;
+        self.vals[self.recipe[self.pos] as usize] += value;
         self.pos += 1;
     }
 }
