@@ -116,15 +116,19 @@ fn stop_of(s: ripopt::SolveStatus) -> BackendStop {
     use ripopt::SolveStatus as R;
     match s {
         R::Optimal => BackendStop::Optimal,
-        R::Acceptable | R::StopAtTinyStep => BackendStop::Acceptable,
+        R::Acceptable => BackendStop::Acceptable,
+        // No progress possible from the current point: not a convergence proof. IPOPT's
+        // Search_Direction_Becomes_Too_Small is classified the same way.
         R::Infeasible | R::LocalInfeasibility => BackendStop::Infeasible,
         R::MaxIterations => BackendStop::MaxIterations,
         R::MaxTimeExceeded => BackendStop::TimeLimit,
         R::EvaluationError => BackendStop::EvaluationError,
         R::UserRequestedStop => BackendStop::Stopped,
-        R::NumericalError | R::DivergingIterates | R::RestorationFailed | R::InternalError => {
-            BackendStop::NumericalError
-        }
+        R::StopAtTinyStep
+        | R::NumericalError
+        | R::DivergingIterates
+        | R::RestorationFailed
+        | R::InternalError => BackendStop::NumericalError,
     }
 }
 

@@ -1,0 +1,58 @@
+//! Cost of one derivative evaluation of the torque-driven problem on the amputee model:
+//! `cargo run --release -p upright-study --example point_cost`.
+
+use std::time::Instant;
+use upright_model::{read_file, ReadOptions};
+use upright_ocp::{
+    Bounds, MidpointControls, Nlp, Ocp, Scheme, Trajectory, Transcription, TranscriptionSettings,
+};
+use upright_study::torque_driven::TorqueDriven;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/sts_amputee_left.osim");
+    let model = read_file(path, ReadOptions::default())?;
+    let q0 = model.default_q();
+    let n = model.ndof();
+    let na = model.actuators.len();
+    let spheres: Vec<(String, Bounds)> = ["IF1", "IF5", "PF1", "PF5"]
+        .iter()
+        .map(|s| (s.to_string(), Bounds::new(3.0, 500.0)))
+        .collect();
+    let (f, sb) = TorqueDriven::new(model, &spheres)?;
+    let spec = f.spec(1.0, &q0, &q0, &sb, 200.0, (1.0, 1e-3));
+    let intervals = 10;
+    let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
+    ts.midpoint_controls = MidpointControls::Free;
+    ts.path_constraints_at_midpoints = true;
+    let t = Transcription::new(Ocp::new(spec, f)?, ts)?;
+    let mut x0 = q0.clone();
+    x0.extend(vec![0.0; n]);
+    let guess = Trajectory::constant(0.0, 1.0, &x0, &vec![0.1; na + n], &[]);
+    let mut x = t.initial_point(&guess)?;
+    let (nv, m) = (Nlp::num_variables(&t), Nlp::num_constraints(&t));
+    let (mut c, mut jv) = (vec![0.0; m], vec![0.0; t.jacobian_structure().0.len()]);
+    let mut hv = vec![0.0; t.hessian_structure().0.len()];
+    let lambda = vec![0.5; m];
+    let pts = t.num_points() as f64;
+    let reps = 3;
+    let mut time = |label: &str, f: &mut dyn FnMut(&mut [f64])| {
+        let start = Instant::now();
+        for r in 0..reps {
+            x[0] += 1e-9 * (r + 1) as f64;
+            f(&mut x);
+        }
+        let s = start.elapsed().as_secs_f64() / reps as f64;
+        println!("{label:<12} {:>10.1} µs per point", s * 1e6 / pts);
+    };
+    println!("{nv} variables, {m} constraints, {} Jacobian and {} Hessian non-zeros", jv.len(), hv.len());
+    time("constraints", &mut |x| {
+        t.constraints(x, &mut c);
+    });
+    time("jacobian", &mut |x| {
+        t.jacobian_values(x, &mut jv);
+    });
+    time("hessian", &mut |x| {
+        t.hessian_values(x, 1.0, &lambda, &mut hv);
+    });
+    Ok(())
+}

@@ -1,0 +1,5 @@
+//! Where the model meets the optimiser: tasks and goals on a musculoskeletal model become
+//! optimal control problems (in progress: the torque-driven implicit formulation).
+#![warn(missing_docs)]
+
+pub mod torque_driven;
