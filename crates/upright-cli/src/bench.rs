@@ -12,8 +12,9 @@ use upright_ocp::{
 
 /// Seconds for one full derivative evaluation (constraints, gradient, Jacobian, Hessian) of
 /// eq. 5.4 at its solution, averaged over `reps` evaluations at fresh points.
-fn evaluation_seconds(n: usize, reps: usize) -> Result<f64, OcpError> {
+fn evaluation_seconds(n: usize, reps: usize, parallel: bool) -> Result<f64, OcpError> {
     let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, n);
+    ts.parallel = parallel;
     ts.midpoint_controls = MidpointControls::Free;
     let t = Transcription::new(
         Ocp::new(
@@ -60,6 +61,9 @@ pub struct BenchArgs {
     /// NLP solver.
     #[arg(long, value_enum, default_value_t = SolverArg::Ripopt)]
     pub solver: SolverArg,
+    /// Evaluate grid points on one thread.
+    #[arg(long)]
+    pub serial: bool,
 }
 
 struct Row {
@@ -87,6 +91,7 @@ fn measure(problem: Example, n: u32, args: &BenchArgs) -> Result<Row, OcpError> 
         solver: args.solver,
         umax: 20.0,
         tied_midpoint_controls: false,
+        serial: args.serial,
         tolerance: 1e-8,
         max_iterations: 1000,
         json: false,
@@ -123,8 +128,10 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, OcpError> {
         (Example::CartPole, 400),
     ];
     println!(
-        "Hermite-Simpson, solver {:?}, tolerance 1e-8, median of {} solves",
-        args.solver, args.repeats
+        "Hermite-Simpson, solver {:?}, tolerance 1e-8, median of {} solves, {} evaluation",
+        args.solver,
+        args.repeats,
+        if args.serial { "serial" } else { "parallel" }
     );
     println!(
         "| problem | N | status | iterations | objective | total s | set-up s | derivatives s | solver s | own code % |"
@@ -156,7 +163,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, OcpError> {
     println!("|---:|---:|---:|---:|");
     let mut per = Vec::new();
     for n in [100usize, 400, 1600] {
-        let secs = evaluation_seconds(n, 50)?;
+        let secs = evaluation_seconds(n, 50, !args.serial)?;
         let pts = 2 * n + 1;
         println!(
             "| {n} | {pts} | {:.1} | {:.3} |",

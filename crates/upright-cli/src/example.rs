@@ -85,6 +85,9 @@ pub struct ExampleArgs {
     /// Iteration limit.
     #[arg(long, default_value_t = 1000)]
     pub max_iterations: usize,
+    /// Evaluate grid points on one thread (default: in parallel on large grids).
+    #[arg(long)]
+    pub serial: bool,
     /// Print one JSON object on stdout instead of the human summary.
     #[arg(long)]
     pub json: bool,
@@ -104,6 +107,7 @@ pub fn solve_example(args: &ExampleArgs) -> Result<Solution, OcpError> {
     }
     let mut settings =
         TranscriptionSettings::new(args.transcription.into(), args.intervals as usize);
+    settings.parallel = !args.serial;
     if !args.tied_midpoint_controls {
         settings.midpoint_controls = upright_ocp::MidpointControls::Free;
     }

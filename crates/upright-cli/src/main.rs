@@ -1,6 +1,7 @@
 //! `upright`: predict human movement by optimal control.
 
 mod bench;
+mod equilibrium;
 mod example;
 mod model;
 mod print;
@@ -24,6 +25,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Inspect an OpenSim model: `info`, `inverse-dynamics`.
     Model(model::ModelArgs),
+    /// Static posture with some coordinates locked: free fall, direct static solve, or both.
+    Equilibrium(equilibrium::EquilibriumArgs),
 }
 
 /// Any error a subcommand reports.
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
         Command::Example(a) => example::run(&a).map_err(CliError::from),
         Command::Bench(a) => bench::run(&a).map_err(CliError::from),
         Command::Model(a) => model::run(&a),
+        Command::Equilibrium(a) => equilibrium::run(&a),
     };
     match result {
         Ok(code) => code,

@@ -46,6 +46,7 @@ pub use problem::{
 };
 pub use settings::{
     Backend, HessianMode, Mesh, MidpointControls, Scheme, SolverSettings, TranscriptionSettings,
+    PARALLEL_CHUNK,
 };
 pub use solution::{Solution, TermValue, Timings, Violation};
 pub use status::SolveStatus;

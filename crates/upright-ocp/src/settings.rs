@@ -109,7 +109,13 @@ pub struct TranscriptionSettings {
     pub midpoint_controls: MidpointControls,
     /// Also enforce path constraints at Hermite-Simpson midpoints (Moco: off by default).
     pub path_constraints_at_midpoints: bool,
+    /// Evaluate grid points in parallel on rayon's thread pool (chunks of at least
+    /// [`PARALLEL_CHUNK`] points, so small problems stay on one thread).
+    pub parallel: bool,
 }
+
+/// Fewest grid points handed to one thread when evaluating in parallel.
+pub const PARALLEL_CHUNK: usize = 32;
 
 impl TranscriptionSettings {
     /// The given scheme on `n` uniform intervals, other settings default.
@@ -119,6 +125,7 @@ impl TranscriptionSettings {
             mesh: Mesh::Uniform(n),
             midpoint_controls: MidpointControls::Interpolated,
             path_constraints_at_midpoints: false,
+            parallel: true,
         }
     }
 }

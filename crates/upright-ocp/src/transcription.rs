@@ -7,9 +7,10 @@ use crate::local::{hessian, jacobian, LocalVectorFn};
 use crate::ocp::Ocp;
 use crate::pieces::{Dims, EndFn, EndLagrangian, PointFn, PointLagrangian};
 use crate::problem::MidpointRule;
-use crate::settings::{MidpointControls, Scheme, TranscriptionSettings};
+use crate::settings::{MidpointControls, Scheme, TranscriptionSettings, PARALLEL_CHUNK};
 use crate::sparsity::{Pattern, PatternBuilder, Sink, ValueWriter};
 use crate::trajectory::Trajectory;
+use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -360,16 +361,43 @@ impl<F: OcpFunctions> Transcription<F> {
     fn evaluate_into(&self, x: &[f64], jacobians: bool, c: &mut Cache) {
         let d = self.dims;
         let (nz, no) = (d.nz_point(), d.no_point());
-        let mut z = vec![0.0; nz];
-        for k in 0..self.grid.len() {
+        let one = |k: usize, o: &mut [f64], jo: Option<&mut [f64]>| {
+            let mut z = vec![0.0; nz];
             self.gather_point(x, k, &mut z);
             let pf = self.point_fn(k);
-            let o = &mut c.o[k * no..(k + 1) * no];
-            if jacobians {
-                jacobian(&pf, &z, o, &mut c.jo[k * no * nz..(k + 1) * no * nz]);
-            } else {
-                o.iter_mut().for_each(|v| *v = 0.0);
-                pf.eval(&z, o);
+            match jo {
+                Some(jo) => jacobian(&pf, &z, o, jo),
+                None => {
+                    o.iter_mut().for_each(|v| *v = 0.0);
+                    pf.eval(&z, o);
+                }
+            }
+        };
+        let parallel = self.settings.parallel && self.grid.len() > PARALLEL_CHUNK;
+        match (jacobians, parallel) {
+            (true, true) => {
+                c.o.par_chunks_mut(no.max(1))
+                    .zip(c.jo.par_chunks_mut((no * nz).max(1)))
+                    .enumerate()
+                    .with_min_len(PARALLEL_CHUNK)
+                    .for_each(|(k, (o, jo))| one(k, o, Some(jo)))
+            }
+            (false, true) => {
+                c.o.par_chunks_mut(no.max(1))
+                    .enumerate()
+                    .with_min_len(PARALLEL_CHUNK)
+                    .for_each(|(k, o)| one(k, o, None))
+            }
+            (true, false) => {
+                c.o.chunks_mut(no.max(1))
+                    .zip(c.jo.chunks_mut((no * nz).max(1)))
+                    .enumerate()
+                    .for_each(|(k, (o, jo))| one(k, o, Some(jo)))
+            }
+            (false, false) => {
+                c.o.chunks_mut(no.max(1))
+                    .enumerate()
+                    .for_each(|(k, o)| one(k, o, None))
             }
         }
         let mut ze = vec![0.0; d.nz_end()];
@@ -627,22 +655,37 @@ impl<F: OcpFunctions> Transcription<F> {
                 end_w[m] += sigma * cost.weight;
             }
         }
-        let mut z = vec![0.0; nz];
-        let mut h = vec![0.0; nz * nz];
-        for k in 0..npts {
+        // Every point's local Hessian (zero where its weights vanish or for the structure).
+        let mut hs = vec![0.0; npts * nz * nz];
+        let local = |k: usize, h: &mut [f64]| {
             let (al, be) = (&alpha[k * no..(k + 1) * no], &beta[k * no..(k + 1) * no]);
-            match eval {
-                Some((x, _, _)) if al.iter().chain(be).any(|&w| w != 0.0) => {
+            if let Some((x, _, _)) = eval {
+                if al.iter().chain(be).any(|&w| w != 0.0) {
+                    let mut z = vec![0.0; nz];
                     self.gather_point(x, k, &mut z);
                     let lag = PointLagrangian {
                         point: self.point_fn(k),
                         alpha: al,
                         beta: be,
                     };
-                    hessian(&lag, &z, &mut h);
+                    hessian(&lag, &z, h);
                 }
-                _ => h.iter_mut().for_each(|v| *v = 0.0),
             }
+        };
+        if nz > 0 && eval.is_some() {
+            if self.settings.parallel && npts > PARALLEL_CHUNK {
+                hs.par_chunks_mut(nz * nz)
+                    .enumerate()
+                    .with_min_len(PARALLEL_CHUNK)
+                    .for_each(|(k, h)| local(k, h));
+            } else {
+                hs.chunks_mut(nz * nz)
+                    .enumerate()
+                    .for_each(|(k, h)| local(k, h));
+            }
+        }
+        for k in 0..npts {
+            let h = &hs[k * nz * nz..(k + 1) * nz * nz];
             for a in 0..nz {
                 let ca = self.point_col(k, a);
                 for b in 0..=a {

@@ -198,3 +198,39 @@ fn non_uniform_mesh_and_interpolation() {
         }
     }
 }
+
+#[test]
+fn parallel_evaluation_gives_the_same_derivatives() {
+    let build = |parallel: bool| {
+        let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 100);
+        ts.parallel = parallel;
+        ts.path_constraints_at_midpoints = true;
+        Transcription::new(
+            Ocp::new(cart_pole::spec(20.0), cart_pole::CartPole::default()).unwrap(),
+            ts,
+        )
+        .unwrap()
+    };
+    let (a, b) = (build(true), build(false));
+    let x: Vec<f64> = a
+        .initial_point(&cart_pole::guess())
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.01 * (i as f64).sin())
+        .collect();
+    use upright_ocp::Nlp;
+    let m = Nlp::num_constraints(&a);
+    let lambda: Vec<f64> = (0..m).map(|i| (i as f64 * 0.37).cos()).collect();
+    let values = |t: &Transcription<cart_pole::CartPole>| {
+        let mut jv = vec![0.0; t.jacobian_structure().0.len()];
+        let mut hv = vec![0.0; t.hessian_structure().0.len()];
+        assert!(t.jacobian_values(&x, &mut jv));
+        assert!(t.hessian_values(&x, 0.8, &lambda, &mut hv));
+        (jv, hv)
+    };
+    assert!(a.num_points() > 2 * upright_ocp::PARALLEL_CHUNK);
+    assert_eq!(a.jacobian_structure(), b.jacobian_structure());
+    assert_eq!(values(&a), values(&b));
+    assert!(values(&a).1.iter().any(|&v| v != 0.0));
+}

@@ -9,7 +9,8 @@ use upright_ocp::{
 use upright_study::torque_driven::TorqueDriven;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/sts_amputee_left.osim");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/sts_amputee_left.osim");
     let model = read_file(path, ReadOptions::default())?;
     let q0 = model.default_q();
     let n = model.ndof();
@@ -44,7 +45,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = start.elapsed().as_secs_f64() / reps as f64;
         println!("{label:<12} {:>10.1} µs per point", s * 1e6 / pts);
     };
-    println!("{nv} variables, {m} constraints, {} Jacobian and {} Hessian non-zeros", jv.len(), hv.len());
+    println!(
+        "{nv} variables, {m} constraints, {} Jacobian and {} Hessian non-zeros",
+        jv.len(),
+        hv.len()
+    );
     time("constraints", &mut |x| {
         t.constraints(x, &mut c);
     });

@@ -94,6 +94,21 @@ impl<S: Scalar> SphereContactForce<S> {
     }
 }
 
+/// `(1 + tanh(x)) / 2`, the law's smooth switch. Beyond `|x| = 20` it is 0 or 1 to
+/// within 5e-18 (exactly so in `f64`) and is returned as that constant: dual numbers'
+/// `tanh` (`sinh / cosh`) overflows to NaN derivatives past `|x| ≈ 355` (a sphere more
+/// than 1.2 m from its half-space, or approaching it faster than 7 m/s).
+fn switch<S: Scalar>(x: S) -> S {
+    let v = x.value();
+    if v > 20.0 {
+        S::one()
+    } else if v < -20.0 {
+        S::zero()
+    } else {
+        x.tanh() * 0.5 + 0.5
+    }
+}
+
 impl ContactLaw {
     /// Force on the sphere. `center`: sphere centre; `normal`: the half-space's unit x axis;
     /// `plane_point`: the half-space origin; all in ground. `velocity` gives the velocity of
@@ -118,11 +133,11 @@ impl ContactLaw {
             (4.0 / 3.0) * radius.sqrt() * self.stiffness * std::f64::consts::FRAC_1_SQRT_2 * 0.5;
         // (d² + cf)^(3/4) through square roots (cheaper than a power, also in duals).
         let r1 = (d * d + cf).sqrt();
-        let fh = r1 * r1.sqrt() * hertz * ((d * self.hertz_smoothing).tanh() * 0.5 + 0.5);
+        let fh = r1 * r1.sqrt() * hertz * switch(d * self.hertz_smoothing);
         let c = self.dissipation;
         let fhc = if c > 0.0 {
             fh * (vn * (1.5 * c) + 1.0)
-                * (((vn + 2.0 / (3.0 * c)) * self.hunt_crossley_smoothing).tanh() * 0.5 + 0.5)
+                * switch((vn + 2.0 / (3.0 * c)) * self.hunt_crossley_smoothing)
         } else {
             // c -> 0+: the switch tends to 1 and the damping term vanishes.
             fh
@@ -220,6 +235,24 @@ mod tests {
     fn negligible_when_far() {
         let f = floor_force(0.5, Vec3::zero(), 2.0);
         assert!(f.normal.y.abs() < 1e-100);
+    }
+
+    #[test]
+    fn derivatives_finite_far_away_and_fast() {
+        use num_dual::Dual64;
+        // 2 m above the floor (Hertz switch at -600), approaching at 10 m/s (HC at -500).
+        let h = Dual64::from_re(2.0).derivative();
+        let f = law().force(
+            0.035,
+            Vec3::new(Dual64::from_re(0.0), h, Dual64::from_re(0.0)),
+            Vec3::cst(Vec3::new(0.0, -1.0, 0.0)),
+            Vec3::zero(),
+            |_| Vec3::cst(Vec3::new(0.0, 10.0, 0.0)),
+            FrictionModel::OpenSim,
+        );
+        assert!(f.normal.y.re.is_finite() && f.normal.y.eps.is_finite());
+        assert!(switch(30.0_f64) == (30.0_f64).tanh() * 0.5 + 0.5);
+        assert!(switch(-30.0_f64) == 0.0 && switch(0.0_f64) == 0.5);
     }
 
     #[test]
