@@ -14,7 +14,11 @@ use upright_ocp::{
 /// eq. 5.4 at its solution, averaged over `reps` evaluations at fresh points.
 fn evaluation_seconds(n: usize, reps: usize, parallel: bool) -> Result<f64, OcpError> {
     let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, n);
-    ts.parallel = parallel;
+    ts.parallel = if parallel {
+        upright_ocp::Parallelism::Auto
+    } else {
+        upright_ocp::Parallelism::Never
+    };
     ts.midpoint_controls = MidpointControls::Free;
     let t = Transcription::new(
         Ocp::new(

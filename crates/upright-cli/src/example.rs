@@ -107,7 +107,11 @@ pub fn solve_example(args: &ExampleArgs) -> Result<Solution, OcpError> {
     }
     let mut settings =
         TranscriptionSettings::new(args.transcription.into(), args.intervals as usize);
-    settings.parallel = !args.serial;
+    settings.parallel = if args.serial {
+        upright_ocp::Parallelism::Never
+    } else {
+        upright_ocp::Parallelism::Auto
+    };
     if !args.tied_midpoint_controls {
         settings.midpoint_controls = upright_ocp::MidpointControls::Free;
     }

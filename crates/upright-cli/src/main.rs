@@ -3,6 +3,7 @@
 mod bench;
 mod equilibrium;
 mod example;
+mod ioc;
 mod model;
 mod print;
 
@@ -27,6 +28,8 @@ enum Command {
     Model(model::ModelArgs),
     /// Static posture with some coordinates locked: free fall, direct static solve, or both.
     Equilibrium(equilibrium::EquilibriumArgs),
+    /// Inverse optimal control: recover objective weights from a study file (TOML).
+    Ioc(ioc::IocArgs),
 }
 
 /// Any error a subcommand reports.
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::run(&a).map_err(CliError::from),
         Command::Model(a) => model::run(&a),
         Command::Equilibrium(a) => equilibrium::run(&a),
+        Command::Ioc(a) => ioc::run(&a),
     };
     match result {
         Ok(code) => code,

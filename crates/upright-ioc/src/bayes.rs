@@ -5,10 +5,12 @@ use crate::design::latin_hypercube;
 use crate::gp::{Gp, Hyper};
 use crate::nelder_mead::minimize;
 use crate::rng::Rng;
+use crate::trust_region::{TrustRegion, TrustRegionSettings};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the Bayesian optimiser.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct BayesSettings {
     /// Points of the initial Latin-hypercube design.
     pub initial_points: usize,
@@ -22,6 +24,8 @@ pub struct BayesSettings {
     pub local_starts: usize,
     /// Seed of every random choice.
     pub seed: u64,
+    /// The local trust-region phase after the global one (`None`: global throughout).
+    pub trust_region: Option<TrustRegionSettings>,
 }
 
 impl Default for BayesSettings {
@@ -29,10 +33,11 @@ impl Default for BayesSettings {
         Self {
             initial_points: 10,
             acquisition: Acquisition::default(),
-            hyper_restarts: 3,
-            candidates: 2000,
+            hyper_restarts: 2,
+            candidates: 1000,
             local_starts: 6,
             seed: 0,
+            trust_region: Some(TrustRegionSettings::default()),
         }
     }
 }
@@ -47,6 +52,8 @@ pub struct BayesOpt {
     x: Vec<Vec<f64>>,
     y: Vec<f64>,
     hyper: Option<Hyper>,
+    local_hyper: Option<Hyper>,
+    region: Option<TrustRegion>,
     proposals: usize,
 }
 
@@ -63,6 +70,8 @@ impl BayesOpt {
             x: Vec::new(),
             y: Vec::new(),
             hyper: None,
+            local_hyper: None,
+            region: None,
             proposals: 0,
         }
     }
@@ -86,7 +95,9 @@ impl BayesOpt {
 
     /// The next `q` points to evaluate: first the initial design, then acquisition maxima,
     /// the batch built by the kriging believer (each chosen point is added with its
-    /// predicted mean before the next is chosen).
+    /// predicted mean before the next is chosen). Once `trust_region.after` evaluations
+    /// are in, the GP is fitted to the neighbourhood of the best point and the acquisition
+    /// maximised inside the trust region (see [`crate::trust_region`]).
     pub fn ask(&mut self, q: usize) -> Vec<Vec<f64>> {
         let mut out = Vec::with_capacity(q);
         while out.len() < q && self.proposals < self.design.len() {
@@ -105,24 +116,115 @@ impl BayesOpt {
             }
             return out;
         }
-        let xs: Vec<Vec<f64>> = finite.iter().map(|&i| self.x[i].clone()).collect();
-        let ys: Vec<f64> = finite.iter().map(|&i| self.y[i]).collect();
+        let best_all = finite
+            .iter()
+            .copied()
+            .min_by(|&a, &b| self.y[a].total_cmp(&self.y[b]))
+            .unwrap_or(0);
+        let centre = self.x[best_all].clone();
+        // The fitting neighbourhood [flo, fhi] (the unit cube in the global phase) and the
+        // search box inside it.
+        let local = self
+            .settings
+            .trust_region
+            .clone()
+            .filter(|t| self.x.len() >= t.after);
+        let (flo, fhi, slo, shi, chosen) = match &local {
+            None => {
+                let d = self.dim;
+                (
+                    vec![0.0; d],
+                    vec![1.0; d],
+                    vec![0.0; d],
+                    vec![1.0; d],
+                    finite,
+                )
+            }
+            Some(t) => {
+                let best_y = self.y[best_all];
+                match self.region.as_mut() {
+                    Some(r) => r.update(t, best_y),
+                    None => self.region = Some(TrustRegion::new(t, best_y)),
+                }
+                let region = self.region.clone().unwrap_or(TrustRegion::new(t, best_y));
+                let (slo, shi) = region.bounds(&centre, 1.0);
+                let (mut flo, mut fhi) = region.bounds(&centre, t.fit_factor.max(1.0));
+                let dist = |p: &[f64]| {
+                    p.iter()
+                        .zip(&centre)
+                        .map(|(a, b)| (a - b).abs())
+                        .fold(0.0, f64::max)
+                };
+                let mut near = finite.clone();
+                near.sort_by(|&a, &b| dist(&self.x[a]).total_cmp(&dist(&self.x[b])));
+                let inside = near
+                    .iter()
+                    .filter(|&&i| {
+                        self.x[i]
+                            .iter()
+                            .enumerate()
+                            .all(|(j, v)| *v >= flo[j] && *v <= fhi[j])
+                    })
+                    .count();
+                let keep = inside
+                    .min(t.max_fit_points.max(2))
+                    .max(t.min_fit_points.max(2))
+                    .min(near.len());
+                near.truncate(keep);
+                // Widen the neighbourhood to hold every point kept.
+                for &i in &near {
+                    for j in 0..self.dim {
+                        flo[j] = flo[j].min(self.x[i][j]);
+                        fhi[j] = fhi[j].max(self.x[i][j]);
+                    }
+                }
+                (flo, fhi, slo, shi, near)
+            }
+        };
+        let scale = |p: &[f64]| -> Vec<f64> {
+            p.iter()
+                .enumerate()
+                .map(|(j, v)| (v - flo[j]) / (fhi[j] - flo[j]).max(1e-300))
+                .collect()
+        };
+        let unscale = |p: &[f64]| -> Vec<f64> {
+            p.iter()
+                .enumerate()
+                .map(|(j, v)| flo[j] + v * (fhi[j] - flo[j]))
+                .collect()
+        };
+        let xs: Vec<Vec<f64>> = chosen.iter().map(|&i| scale(&self.x[i])).collect();
+        let ys: Vec<f64> = chosen.iter().map(|&i| self.y[i]).collect();
+        let (zlo, zhi) = (scale(&slo), scale(&shi));
+        let zc = scale(&centre);
+        let previous = if local.is_some() {
+            self.local_hyper.as_ref()
+        } else {
+            self.hyper.as_ref()
+        };
         let Some(mut gp) = Gp::fit(
             &xs,
             &ys,
-            self.hyper.as_ref(),
+            previous,
             self.settings.hyper_restarts,
             &mut self.rng,
         ) else {
             while out.len() < q {
-                out.push((0..self.dim).map(|_| self.rng.uniform()).collect());
+                let u: Vec<f64> = (0..self.dim)
+                    .map(|j| slo[j] + self.rng.uniform() * (shi[j] - slo[j]))
+                    .collect();
+                out.push(u);
             }
             return out;
         };
-        self.hyper = Some(gp.hyper.clone());
+        if local.is_some() {
+            self.local_hyper = Some(gp.hyper.clone());
+        } else {
+            self.hyper = Some(gp.hyper.clone());
+        }
         let best = ys.iter().copied().fold(f64::INFINITY, f64::min);
         while out.len() < q {
-            let mut p = self.maximise(&gp, best);
+            let mut p = self.maximise(&gp, best, &zlo, &zhi, &zc);
             if let Acquisition::ExpectedImprovementPlus { exploration_ratio } =
                 self.settings.acquisition
             {
@@ -130,7 +232,7 @@ impl BayesOpt {
                 let mut tries = 0;
                 while gp.predict(&p).1 < exploration_ratio * gp.noise_std() && tries < 3 {
                     match gp.with_noise_scaled(iteration) {
-                        Some(g) => p = self.maximise(&g, best),
+                        Some(g) => p = self.maximise(&g, best, &zlo, &zhi, &zc),
                         None => break,
                     }
                     tries += 1;
@@ -140,18 +242,34 @@ impl BayesOpt {
             if let Some(g) = gp.with_observation(&p, m) {
                 gp = g;
             }
-            out.push(p);
+            out.push(unscale(&p));
             self.proposals += 1;
         }
         out
     }
 
-    fn maximise(&mut self, gp: &Gp, best: f64) -> Vec<f64> {
+    /// The side of the trust region, once the local phase has started.
+    pub fn trust_length(&self) -> Option<f64> {
+        self.region.as_ref().map(|r| r.length)
+    }
+
+    /// The acquisition's best point in the box `[lo, hi]`, starting local searches from the
+    /// best random candidates and from `incumbent`.
+    fn maximise(
+        &mut self,
+        gp: &Gp,
+        best: f64,
+        lo: &[f64],
+        hi: &[f64],
+        incumbent: &[f64],
+    ) -> Vec<f64> {
         let acq = self.settings.acquisition;
         let d = self.dim;
         let mut scored: Vec<(f64, Vec<f64>)> = (0..self.settings.candidates)
             .map(|_| {
-                let p: Vec<f64> = (0..d).map(|_| self.rng.uniform()).collect();
+                let p: Vec<f64> = (0..d)
+                    .map(|j| lo[j] + self.rng.uniform() * (hi[j] - lo[j]))
+                    .collect();
                 let (m, s) = gp.predict(&p);
                 (score(acq, m, s, best), p)
             })
@@ -162,10 +280,7 @@ impl BayesOpt {
             .take(self.settings.local_starts)
             .map(|s| s.1.clone())
             .collect();
-        if let Some((bx, _)) = self.best() {
-            starts.push(bx.to_vec());
-        }
-        let (lo, hi) = (vec![0.0; d], vec![1.0; d]);
+        starts.push(incumbent.to_vec());
         let mut winner = (
             f64::INFINITY,
             scored.first().map(|s| s.1.clone()).unwrap_or(vec![0.5; d]),
@@ -175,7 +290,7 @@ impl BayesOpt {
                 let (m, sd) = gp.predict(p);
                 score(acq, m, sd, best)
             };
-            let (p, v) = minimize(&mut f, &s, &lo, &hi, 0.05, 40 * (d + 1));
+            let (p, v) = minimize(&mut f, &s, lo, hi, 0.05, 40 * (d + 1));
             if v < winner.0 {
                 winner = (v, p);
             }

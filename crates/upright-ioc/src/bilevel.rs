@@ -3,7 +3,7 @@
 //! nearest weights already evaluated, are appended to a CSV history as they finish, and a
 //! killed run restarts from that history.
 
-use crate::bayes::{BayesOpt, BayesSettings};
+use crate::optimizer::OptimizerSettings;
 use crate::simplex::{from_simplex, to_simplex};
 use std::io::Write;
 use std::path::Path;
@@ -30,6 +30,10 @@ pub trait LowerLevel: Sync {
     fn num_weights(&self) -> usize;
     /// Solves with `weights` (on the simplex), starting from `warm` when given.
     fn solve(&self, weights: &[f64], warm: Option<&Self::Warm>) -> LowerOutcome<Self::Warm>;
+    /// Whether [`LowerLevel::solve`] uses its warm start (when not, the driver keeps none).
+    fn uses_warm_start(&self) -> bool {
+        true
+    }
 }
 
 /// One evaluation of the upper level, as written to the history.
@@ -48,7 +52,8 @@ pub struct Evaluation {
 }
 
 /// What the Gaussian process models: a monotone transform of the loss (same minimiser).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Surrogate {
     /// The loss itself.
     Identity,
@@ -74,8 +79,10 @@ impl Surrogate {
 /// Settings of a bilevel run.
 #[derive(Debug, Clone)]
 pub struct BilevelSettings {
-    /// Bayesian optimiser settings.
-    pub bayes: BayesSettings,
+    /// The upper-level optimiser and its settings.
+    pub optimizer: OptimizerSettings,
+    /// Seed of the optimiser's random choices: a run is reproducible for a seed.
+    pub seed: u64,
     /// Lower-level solves in all.
     pub budget: usize,
     /// Solves per batch, run in parallel.
@@ -86,6 +93,8 @@ pub struct BilevelSettings {
     pub surrogate: Surrogate,
     /// Print one progress line per evaluation to stderr.
     pub progress: bool,
+    /// Text at the start of each progress line (for example the seed), may be empty.
+    pub label: String,
 }
 
 /// The result of a bilevel run.
@@ -155,7 +164,29 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-/// Runs Bayesian optimisation over the weight simplex with `lower` as the lower level.
+/// One progress line to stderr: evaluations done, last and best loss, best weights, time
+/// of the last solve and wall time per evaluation so far.
+fn progress_line(label: &str, evaluations: &[Evaluation], budget: usize, elapsed: f64) {
+    let Some(last) = evaluations.last() else {
+        return;
+    };
+    let Some(best) = evaluations.iter().min_by(|a, b| a.loss.total_cmp(&b.loss)) else {
+        return;
+    };
+    let w: Vec<String> = best.weights.iter().map(|v| format!("{v:.4}")).collect();
+    eprintln!(
+        "{label}evaluation {:>4}/{budget}  loss {:.3e}  best {:.3e} at w = ({})  {} in {:.3} s  ({:.3} s/evaluation)",
+        evaluations.len(),
+        last.loss,
+        best.loss,
+        w.join(", "),
+        last.status,
+        last.seconds,
+        elapsed / evaluations.len() as f64
+    );
+}
+
+/// Runs the chosen upper-level optimiser over the weight simplex with `lower` as the lower level.
 /// With `history`, evaluations already in the file are reused (and not repeated) and new
 /// ones appended as they finish.
 pub fn run<L: LowerLevel>(
@@ -165,22 +196,43 @@ pub fn run<L: LowerLevel>(
 ) -> std::io::Result<BilevelResult> {
     let start = Instant::now();
     let d = lower.num_weights();
-    let mut bo = BayesOpt::new(d - 1, settings.bayes.clone());
+    let mut bo = settings.optimizer.build(d - 1, settings.seed);
     let done = history.map(|p| read_history(p, d)).unwrap_or_default();
     let mut evaluations: Vec<Evaluation> = Vec::new();
     let mut warm: Vec<(Vec<f64>, L::Warm)> = Vec::new();
     // Replay: the optimiser proposes the same points for the same seed and data.
     let mut replay = done.into_iter();
     while evaluations.len() < settings.budget {
-        let q = settings
+        let want = settings
             .batch
             .max(1)
             .min(settings.budget - evaluations.len());
-        let proposals = bo.ask(q);
+        let mut proposals = bo.ask(want);
+        proposals.truncate(want);
+        let q = proposals.len();
+        if q == 0 {
+            break;
+        }
         let weights: Vec<Vec<f64>> = proposals.iter().map(|u| to_simplex(u)).collect();
         let mut results: Vec<Option<Evaluation>> = vec![None; q];
-        for r in results.iter_mut() {
+        for (i, r) in results.iter_mut().enumerate() {
             *r = replay.next();
+            if let Some(e) = r {
+                // A history written by another study, optimiser or seed cannot be replayed.
+                if distance(&e.weights, &weights[i]) > 1e-9 {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        format!(
+                            "evaluation {} of the history has weights {:?}, but this run proposes {:?}: \
+                             the history belongs to another run (other study, optimiser or seed); \
+                             remove it or choose another output folder",
+                            evaluations.len() + i + 1,
+                            e.weights,
+                            weights[i]
+                        ),
+                    ));
+                }
+            }
         }
         let pending: Vec<usize> = (0..q).filter(|&i| results[i].is_none()).collect();
         let outcomes: Vec<(usize, LowerOutcome<L::Warm>, f64)> = std::thread::scope(|s| {
@@ -210,7 +262,7 @@ pub fn run<L: LowerLevel>(
                 seconds: secs,
             };
             append(history, d, &e)?;
-            if let Some(wm) = o.warm {
+            if let Some(wm) = o.warm.filter(|_| lower.uses_warm_start()) {
                 warm.push((weights[i].clone(), wm));
             }
             results[i] = Some(e);
@@ -226,19 +278,11 @@ pub fn run<L: LowerLevel>(
             bo.tell(from_simplex(&e.weights), settings.surrogate.apply(e.loss));
             evaluations.push(e);
             if settings.progress {
-                let best = evaluations
-                    .iter()
-                    .map(|e| e.loss)
-                    .fold(f64::INFINITY, f64::min);
-                let last = &evaluations[evaluations.len() - 1];
-                eprintln!(
-                    "evaluation {:>4}/{}  loss {:.4e}  best {:.4e}  {} in {:.3} s",
-                    evaluations.len(),
+                progress_line(
+                    &settings.label,
+                    &evaluations,
                     settings.budget,
-                    last.loss,
-                    best,
-                    last.status,
-                    last.seconds
+                    start.elapsed().as_secs_f64(),
                 );
             }
         }

@@ -1,19 +1,45 @@
 //! The seed's general inverse-optimal-control case (its eqs. 5.3-5.5): recover the weights
 //! of eq. 5.4 from trajectories generated with known weights.
+//!
+//! The lower level is not convex: from different starts the same weights can reach
+//! different local minima. Which start each solve uses is a setting ([`LowerStart`]); the
+//! default starts every solve from the given trajectories themselves (states as measured,
+//! control `u = x3'` by finite differences), so the lower level's answer is a function of
+//! the weights alone, independent of the order of evaluation, and lies in the basin of the
+//! data.
 
 use crate::bilevel::{LowerLevel, LowerOutcome};
+use serde::{Deserialize, Serialize};
 use upright_ocp::problems::ioc_lower::{self, IocLower};
 use upright_ocp::{
-    MidpointControls, NlpStart, Ocp, Scheme, SolverSettings, Transcription, TranscriptionSettings,
+    MidpointControls, NlpStart, Ocp, Scheme, SolverSettings, Trajectory, Transcription,
+    TranscriptionSettings,
 };
+
+/// Where each lower-level solve starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LowerStart {
+    /// From the given trajectories (default): deterministic in the weights.
+    #[default]
+    Data,
+    /// From the solution (primal and dual) at the nearest weights already evaluated, or
+    /// from the data for the first solves: fewer iterations, but path dependent.
+    Nearest,
+    /// From the seed's guess (states at `x(0)`, control zero) every time.
+    Cold,
+}
 
 /// The lower level of the general case, with the given trajectories as the target.
 #[derive(Debug, Clone)]
 pub struct GeneralCase {
     intervals: usize,
     solver: SolverSettings,
+    start: LowerStart,
     /// Target states at every grid point (rows of x1, x2, x3).
     target: Vec<Vec<f64>>,
+    /// The start built from the target (states, finite-difference control).
+    data_guess: Trajectory,
     /// Range of each target state (for normalisation).
     range: [f64; 3],
 }
@@ -22,6 +48,8 @@ impl GeneralCase {
     fn transcription(intervals: usize, w: [f64; 4]) -> Option<Transcription<IocLower>> {
         let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
         ts.midpoint_controls = MidpointControls::Free;
+        // Solves of a batch already run on all cores; one solve stays on its thread.
+        ts.parallel = upright_ocp::Parallelism::Never;
         Transcription::new(Ocp::new(ioc_lower::spec(w), IocLower).ok()?, ts).ok()
     }
 
@@ -31,22 +59,53 @@ impl GeneralCase {
         let solver = SolverSettings::default();
         let t = Self::transcription(intervals, truth)?;
         let s = t.solve(&ioc_lower::guess(), &solver).ok()?;
-        let target = s.trajectory()?.states.clone();
+        let tr = s.trajectory()?;
+        Some(Self::from_target(&tr.times, &tr.states, intervals))
+    }
+
+    /// The case for target states `states` at `times` (rows of x1, x2, x3; at least two),
+    /// predicted on `intervals` Hermite-Simpson intervals.
+    pub fn from_target(times: &[f64], states: &[Vec<f64>], intervals: usize) -> Self {
         let mut range = [0.0; 3];
         for (j, r) in range.iter_mut().enumerate() {
-            let (lo, hi) = target
+            let (lo, hi) = states
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                     (a.min(x[j]), b.max(x[j]))
                 });
             *r = (hi - lo).max(1e-12);
         }
-        Some(Self {
+        let n = times.len();
+        let controls: Vec<Vec<f64>> = (0..n)
+            .map(|k| {
+                let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                let dt = times[b] - times[a];
+                vec![if dt > 0.0 {
+                    (states[b][2] - states[a][2]) / dt
+                } else {
+                    0.0
+                }]
+            })
+            .collect();
+        Self {
             intervals,
-            solver,
-            target,
+            solver: SolverSettings::default(),
+            start: LowerStart::default(),
+            target: states.to_vec(),
+            data_guess: Trajectory {
+                times: times.to_vec(),
+                states: states.to_vec(),
+                controls,
+                parameters: Vec::new(),
+            },
             range,
-        })
+        }
+    }
+
+    /// The same case with lower-level solves started as `start` says.
+    pub fn with_start(mut self, start: LowerStart) -> Self {
+        self.start = start;
+        self
     }
 
     /// The upper-level loss (eq. 5.3 as implemented here): the mean over x1, x2, x3 of the
@@ -85,20 +144,27 @@ impl LowerLevel for GeneralCase {
         4
     }
 
+    fn uses_warm_start(&self) -> bool {
+        self.start == LowerStart::Nearest
+    }
+
     fn solve(&self, weights: &[f64], warm: Option<&NlpStart>) -> LowerOutcome<NlpStart> {
-        let w = [weights[0], weights[1], weights[2], weights[3]];
         let failed = |status: &str| LowerOutcome {
             loss: None,
             status: status.to_string(),
             iterations: 0,
             warm: None,
         };
-        let Some(t) = Self::transcription(self.intervals, w) else {
+        let [a, b, c, d] = weights else {
+            return failed("wrong-number-of-weights");
+        };
+        let Some(t) = Self::transcription(self.intervals, [*a, *b, *c, *d]) else {
             return failed("invalid-weights");
         };
-        let result = match warm {
-            Some(start) => t.solve_from(start, &self.solver, None, 0.0),
-            None => t.solve(&ioc_lower::guess(), &self.solver),
+        let result = match (self.start, warm) {
+            (LowerStart::Nearest, Some(start)) => t.solve_from(start, &self.solver, None, 0.0),
+            (LowerStart::Cold, _) => t.solve(&ioc_lower::guess(), &self.solver),
+            _ => t.solve(&self.data_guess, &self.solver),
         };
         match result {
             Ok(s) => LowerOutcome {

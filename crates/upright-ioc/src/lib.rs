@@ -4,18 +4,37 @@
 //! parameterisation of [`simplex`]; a Gaussian-process Bayesian optimiser ([`BayesOpt`])
 //! proposes weights, the lower level (an optimal control solve, supplied by the caller)
 //! predicts the motion, and the loss measures its distance to the given trajectories.
+//!
+//! - [`BayesOpt`]: ARD Matérn-5/2 GP ([`gp`]), EI / EI-plus / LCB ([`acquisition`]),
+//!   Latin-hypercube start ([`design`]), kriging-believer batches, and a local
+//!   trust-region phase around the incumbent ([`trust_region`]).
+//! - Baselines on the same cube: particle swarm ([`pso`]) and a genetic algorithm ([`ga`]),
+//!   behind the same ask/tell interface ([`optimizer`]).
+//! - [`bilevel`]: the loop with parallel batches, warm starts, a CSV history and restart.
+//! - [`general`]: the seed's general case (eq. 5.4); [`study`]: its study file.
+//!
+//! Every run is reproducible for a seed: all random choices come from [`rng`].
 #![warn(missing_docs)]
 
 pub mod acquisition;
 mod bayes;
 pub mod bilevel;
 pub mod design;
+pub mod ga;
 pub mod general;
 pub mod gp;
 mod linalg;
 pub mod nelder_mead;
+pub mod optimizer;
+pub mod pso;
 pub mod rng;
 pub mod simplex;
+pub mod study;
+pub mod trust_region;
 
 pub use acquisition::Acquisition;
 pub use bayes::{BayesOpt, BayesSettings};
+pub use ga::GaSettings;
+pub use optimizer::{AskTell, OptimizerKind, OptimizerSettings};
+pub use pso::PsoSettings;
+pub use trust_region::TrustRegionSettings;

@@ -1,27 +1,26 @@
 //! The general case end to end: the bilevel loop on eq. 5.4 with known weights.
 //!
-//! The accuracy target of issue 7 (mean e_r <= 0.01 within 100 solves) is not reached yet;
-//! this test checks what works: the loop improves on its initial design, records every
-//! evaluation, and a restart from the history repeats no solve.
+//! One seed of the six-seed study (the whole study runs from `upright ioc`; see
+//! BENCHMARKS.md): the weights are recovered to e_r <= 0.01 within 100 lower-level solves,
+//! every evaluation is recorded, and a run killed half way restarts from its history,
+//! repeats no solve and ends with the same answer.
 
 use upright_ioc::bilevel::{run, BilevelSettings};
 use upright_ioc::general::{weight_error, GeneralCase};
-use upright_ioc::BayesSettings;
 use upright_ocp::problems::ioc_lower::TRUE_WEIGHTS;
 
 #[test]
-fn bilevel_loop_improves_and_restarts() {
+fn recovers_the_weights_and_restarts_from_history() {
     let case = GeneralCase::new(TRUE_WEIGHTS, 50).expect("ground truth solves");
     let settings = BilevelSettings {
-        bayes: BayesSettings {
-            seed: 1,
-            ..Default::default()
-        },
-        budget: 40,
+        optimizer: Default::default(),
+        seed: 3,
+        budget: 100,
         batch: 2,
         failure_loss: 10.0,
         surrogate: Default::default(),
         progress: false,
+        label: String::new(),
     };
     let dir = std::env::temp_dir().join(format!("upright-ioc-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -33,24 +32,27 @@ fn bilevel_loop_improves_and_restarts() {
         "best {:?} loss {:.3e} e_r {e:.4} in {:.1} s",
         r.best_weights, r.best_loss, r.seconds
     );
-    assert_eq!(r.history.len(), 40);
-    let design_best = r.history[..10]
-        .iter()
-        .map(|h| h.loss)
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        r.best_loss < design_best,
-        "{} vs design {design_best}",
-        r.best_loss
-    );
+    assert_eq!(r.history.len(), 100);
+    assert!(e <= 0.01, "e_r {e} with {:?}", r.best_weights);
     assert!(
         r.history.iter().all(|h| h.status == "optimal"),
         "every lower-level solve converged"
     );
-    // A restart from the full history repeats no solve and finds the same answer.
+    // Kill the run after 50 evaluations: keep the header and the first 50 rows.
+    let text = std::fs::read_to_string(&hist).unwrap();
+    let kept: Vec<&str> = text.lines().take(51).collect();
+    std::fs::write(&hist, kept.join("\n") + "\n").unwrap();
     let again = run(&case, &settings, Some(&hist)).unwrap();
     assert_eq!(again.best_weights, r.best_weights);
+    assert_eq!(again.history, {
+        // Replayed rows carry the recorded (rounded) solve times; compare all else.
+        let mut h = r.history.clone();
+        for (a, b) in h.iter_mut().zip(&again.history) {
+            a.seconds = b.seconds;
+        }
+        h
+    });
     let lines = std::fs::read_to_string(&hist).unwrap().lines().count();
-    assert_eq!(lines, 41, "header + 40 evaluations, none repeated");
+    assert_eq!(lines, 101, "header + 100 evaluations, none repeated");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -109,13 +109,31 @@ pub struct TranscriptionSettings {
     pub midpoint_controls: MidpointControls,
     /// Also enforce path constraints at Hermite-Simpson midpoints (Moco: off by default).
     pub path_constraints_at_midpoints: bool,
-    /// Evaluate grid points in parallel on rayon's thread pool (chunks of at least
-    /// [`PARALLEL_CHUNK`] points, so small problems stay on one thread).
-    pub parallel: bool,
+    /// Whether grid points are evaluated in parallel on rayon's thread pool.
+    pub parallel: Parallelism,
+}
+
+/// Whether grid points are evaluated in parallel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Parallelism {
+    /// Measured at the start of each solve: in parallel when one evaluation of every
+    /// point's values takes longer than [`PARALLEL_MIN_SECONDS`] (for cheap functions the
+    /// threads cost more than they save: measured on eq. 5.4, see BENCHMARKS.md).
+    #[default]
+    Auto,
+    /// Always in parallel (chunks of at least [`PARALLEL_CHUNK`] points).
+    Always,
+    /// Always on the calling thread.
+    Never,
 }
 
 /// Fewest grid points handed to one thread when evaluating in parallel.
 pub const PARALLEL_CHUNK: usize = 32;
+
+/// With [`Parallelism::Auto`], the time of one serial evaluation of all point values above
+/// which evaluation goes parallel (s).
+pub const PARALLEL_MIN_SECONDS: f64 = 2e-4;
 
 impl TranscriptionSettings {
     /// The given scheme on `n` uniform intervals, other settings default.
@@ -125,7 +143,7 @@ impl TranscriptionSettings {
             mesh: Mesh::Uniform(n),
             midpoint_controls: MidpointControls::Interpolated,
             path_constraints_at_midpoints: false,
-            parallel: true,
+            parallel: Parallelism::Auto,
         }
     }
 }

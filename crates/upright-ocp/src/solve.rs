@@ -52,6 +52,7 @@ impl<F: OcpFunctions> Transcription<F> {
                 expected: self.num_variables(),
             });
         }
+        self.choose_parallelism(&start.x);
         self.check_finite(&start.x)?;
         self.timer.reset();
         let outcome = solve_nlp(self, start, settings, progress)?;

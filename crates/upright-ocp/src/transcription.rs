@@ -7,11 +7,14 @@ use crate::local::{hessian, jacobian, LocalVectorFn};
 use crate::ocp::Ocp;
 use crate::pieces::{Dims, EndFn, EndLagrangian, PointFn, PointLagrangian};
 use crate::problem::MidpointRule;
-use crate::settings::{MidpointControls, Scheme, TranscriptionSettings, PARALLEL_CHUNK};
+use crate::settings::{
+    MidpointControls, Parallelism, Scheme, TranscriptionSettings, PARALLEL_CHUNK,
+    PARALLEL_MIN_SECONDS,
+};
 use crate::sparsity::{Pattern, PatternBuilder, Sink, ValueWriter};
 use crate::trajectory::Trajectory;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -87,6 +90,8 @@ pub struct Transcription<F> {
     cache: Mutex<Cache>,
     pub(crate) timer: EvalTimer,
     pub(crate) setup_seconds: f64,
+    /// Whether points are evaluated in parallel now (see [`Parallelism`]).
+    parallel_now: AtomicBool,
 }
 
 impl<F: OcpFunctions> Transcription<F> {
@@ -167,7 +172,12 @@ impl<F: OcpFunctions> Transcription<F> {
             cache: Mutex::new(Cache::default()),
             timer: EvalTimer::default(),
             setup_seconds: 0.0,
+            parallel_now: AtomicBool::new(false),
         };
+        t.parallel_now.store(
+            t.settings.parallel == Parallelism::Always,
+            Ordering::Relaxed,
+        );
         let mut b = PatternBuilder::default();
         t.emit_jacobian(&cache, &mut b);
         t.jac = b.into();
@@ -373,7 +383,8 @@ impl<F: OcpFunctions> Transcription<F> {
                 }
             }
         };
-        let parallel = self.settings.parallel && self.grid.len() > PARALLEL_CHUNK;
+        let parallel =
+            self.parallel_now.load(Ordering::Relaxed) && self.grid.len() > PARALLEL_CHUNK;
         match (jacobians, parallel) {
             (true, true) => {
                 c.o.par_chunks_mut(no.max(1))
@@ -417,6 +428,25 @@ impl<F: OcpFunctions> Transcription<F> {
     /// if any is not finite.
     pub(crate) fn point_outputs(&self, x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         self.with_cache(x, false, |c| (c.o.clone(), c.e.clone()))
+    }
+
+    /// With [`Parallelism::Auto`], times one serial evaluation of all point values at `x`
+    /// and goes parallel if it is slow enough to pay for the threads.
+    pub(crate) fn choose_parallelism(&self, x: &[f64]) {
+        if self.settings.parallel != Parallelism::Auto {
+            return;
+        }
+        self.parallel_now.store(false, Ordering::Relaxed);
+        self.invalidate();
+        let start = Instant::now();
+        let _ = self.point_outputs_unchecked(x);
+        let slow = start.elapsed().as_secs_f64() > PARALLEL_MIN_SECONDS;
+        self.parallel_now.store(slow, Ordering::Relaxed);
+    }
+
+    /// Whether points are being evaluated in parallel.
+    pub fn evaluates_in_parallel(&self) -> bool {
+        self.parallel_now.load(Ordering::Relaxed)
     }
 
     /// Like [`Self::point_outputs`] but returns the values even when some are not finite.
@@ -673,7 +703,7 @@ impl<F: OcpFunctions> Transcription<F> {
             }
         };
         if nz > 0 && eval.is_some() {
-            if self.settings.parallel && npts > PARALLEL_CHUNK {
+            if self.parallel_now.load(Ordering::Relaxed) && npts > PARALLEL_CHUNK {
                 hs.par_chunks_mut(nz * nz)
                     .enumerate()
                     .with_min_len(PARALLEL_CHUNK)

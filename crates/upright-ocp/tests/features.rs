@@ -201,7 +201,7 @@ fn non_uniform_mesh_and_interpolation() {
 
 #[test]
 fn parallel_evaluation_gives_the_same_derivatives() {
-    let build = |parallel: bool| {
+    let build = |parallel: upright_ocp::Parallelism| {
         let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 100);
         ts.parallel = parallel;
         ts.path_constraints_at_midpoints = true;
@@ -211,7 +211,11 @@ fn parallel_evaluation_gives_the_same_derivatives() {
         )
         .unwrap()
     };
-    let (a, b) = (build(true), build(false));
+    let (a, b) = (
+        build(upright_ocp::Parallelism::Always),
+        build(upright_ocp::Parallelism::Never),
+    );
+    assert!(a.evaluates_in_parallel() && !b.evaluates_in_parallel());
     let x: Vec<f64> = a
         .initial_point(&cart_pole::guess())
         .unwrap()

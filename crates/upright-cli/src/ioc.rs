@@ -1,0 +1,311 @@
+//! `upright ioc`: inverse optimal control on a study file (the seed's general case).
+//!
+//! Reads the study (TOML), generates the ground truth, runs the bilevel loop for one seed
+//! (`--seed`) or for every seed of the study, and writes `summary.json`, `history.csv`
+//! and, for the multi-seed run, `table.md` in the layout of the seed's table 5.1. A run
+//! that was killed restarts from the history files in the output folder and repeats no
+//! lower-level solve.
+
+use crate::CliError;
+use clap::{Args, ValueEnum};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use upright_ioc::bilevel::{run as run_bilevel, BilevelResult};
+use upright_ioc::general::{weight_error, GeneralCase};
+use upright_ioc::study::GeneralStudy;
+use upright_ioc::OptimizerKind;
+
+/// Arguments of `upright ioc`.
+#[derive(Debug, Args)]
+pub struct IocArgs {
+    /// The study file (TOML), such as `studies/ioc_general.toml`.
+    study: PathBuf,
+    /// Output folder (created if missing): `summary.json`, `history.csv`, `table.md`.
+    #[arg(long)]
+    out: PathBuf,
+    /// Run this seed only (default: every seed in the study, with `table.md`).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// The upper-level optimiser (default: the study's `upper.optimizer`).
+    #[arg(long, value_enum)]
+    optimizer: Option<OptimizerArg>,
+    /// Lower-level solves per seed, overriding the study's budget (and the PSO / GA
+    /// reference budgets of 40 × 100 and 40 × 140).
+    #[arg(long)]
+    budget: Option<usize>,
+    /// Seeds run at the same time (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Print no progress lines.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The optimiser names of the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum OptimizerArg {
+    /// Gaussian-process Bayesian optimisation.
+    Bayes,
+    /// Particle swarm.
+    Pso,
+    /// Genetic algorithm.
+    Ga,
+}
+
+impl OptimizerArg {
+    fn kind(self) -> OptimizerKind {
+        match self {
+            OptimizerArg::Bayes => OptimizerKind::Bayes,
+            OptimizerArg::Pso => OptimizerKind::Pso,
+            OptimizerArg::Ga => OptimizerKind::Ga,
+        }
+    }
+}
+
+/// Reads and checks a study file; errors name the file (and, from the TOML reader, the
+/// key, line and column).
+fn read_study(path: &Path) -> Result<GeneralStudy, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read study file {}: {e}", path.display()))?;
+    let study: GeneralStudy =
+        toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    study
+        .validate()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(study)
+}
+
+/// One seed's figures.
+struct SeedResult {
+    seed: u64,
+    result: BilevelResult,
+    error: f64,
+}
+
+impl SeedResult {
+    fn summary(&self, optimizer: OptimizerKind, truth: &[f64]) -> serde_json::Value {
+        let r = &self.result;
+        json!({
+            "seed": self.seed,
+            "optimizer": optimizer.name(),
+            "truth": truth,
+            "weights": r.best_weights,
+            "weight_error": self.error,
+            "evaluations": r.history.len(),
+            "failed_evaluations": r.history.iter().filter(|h| h.status != "optimal" && h.status != "acceptable").count(),
+            "best_loss": r.best_loss,
+            "solve_seconds": r.seconds,
+            "lower_level_seconds": r.history.iter().map(|h| h.seconds).sum::<f64>(),
+        })
+    }
+}
+
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len().max(1) as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let sd = if v.len() > 1 {
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        0.0
+    };
+    (m, sd)
+}
+
+/// The seed's table 5.1: per seed the recovered weights, e_r and the number of
+/// lower-level solves, then mean and standard deviation.
+fn table(results: &[SeedResult], truth: &[f64], optimizer: OptimizerKind) -> String {
+    let d = truth.len();
+    let names: Vec<String> = (1..=d).map(|i| format!("w{i}")).collect();
+    let mut s = format!(
+        "Recovered weights of the general case ({}); truth w = ({}).\n\n| Seed | {} | e_r | Lower-level solves |\n|---|{}---|---|\n",
+        optimizer.name(),
+        truth.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", "),
+        names.join(" | "),
+        "---|".repeat(d)
+    );
+    for r in results {
+        let w: Vec<String> = r
+            .result
+            .best_weights
+            .iter()
+            .map(|v| format!("{v:.4}"))
+            .collect();
+        s += &format!(
+            "| {} | {} | {:.4} | {} |\n",
+            r.seed,
+            w.join(" | "),
+            r.error,
+            r.result.history.len()
+        );
+    }
+    let col = |f: &dyn Fn(&SeedResult) -> f64| -> (f64, f64) {
+        mean_sd(&results.iter().map(f).collect::<Vec<_>>())
+    };
+    let mut mean_row = Vec::new();
+    let mut sd_row = Vec::new();
+    for j in 0..d {
+        let (m, sd) = col(&|r| r.result.best_weights.get(j).copied().unwrap_or(f64::NAN));
+        mean_row.push(format!("{m:.4}"));
+        sd_row.push(format!("{sd:.4}"));
+    }
+    let (em, esd) = col(&|r| r.error);
+    let (nm, nsd) = col(&|r| r.result.history.len() as f64);
+    s += &format!(
+        "| Mean | {} | {em:.4} | {nm:.1} |\n| SD | {} | {esd:.4} | {nsd:.1} |\n",
+        mean_row.join(" | "),
+        sd_row.join(" | ")
+    );
+    s
+}
+
+fn write(path: &Path, text: &str) -> Result<(), CliError> {
+    std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
+}
+
+/// Runs `upright ioc`.
+pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
+    let study = read_study(&args.study)?;
+    let kind = args.optimizer.map(OptimizerArg::kind);
+    let optimizer = kind.unwrap_or(study.upper.optimizer);
+    let truth = study.truth_weights();
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let case = GeneralCase::new(truth, study.lower.intervals)
+        .ok_or("the ground-truth solve of eq. 5.4 did not converge")?
+        .with_start(study.lower.start);
+    let single = args.seed.is_some();
+    let seeds: Vec<u64> = args.seed.map_or(study.upper.seeds.clone(), |s| vec![s]);
+    let history_of = |seed: u64| -> PathBuf {
+        if single {
+            args.out.join("history.csv")
+        } else {
+            args.out.join(format!("seed-{seed}")).join("history.csv")
+        }
+    };
+    for &seed in &seeds {
+        if let Some(dir) = history_of(seed).parent() {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        }
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = args.jobs.unwrap_or(cores).clamp(1, seeds.len().max(1));
+    let start = std::time::Instant::now();
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Result<SeedResult, String>>> = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&seed) = seeds.get(i) else { break };
+                let mut settings = study.run_settings(seed, kind, args.budget);
+                settings.progress = !args.quiet;
+                settings.label = format!("seed {seed}: ");
+                let hist = history_of(seed);
+                let r = run_bilevel(&case, &settings, Some(&hist))
+                    .map_err(|e| format!("history {}: {e}", hist.display()))
+                    .map(|result| {
+                        let error = weight_error(&result.best_weights, &truth);
+                        if !args.quiet {
+                            eprintln!(
+                                "seed {seed}: w = {:.4?}  e_r = {error:.4}  {} solves in {:.1} s",
+                                result.best_weights,
+                                result.history.len(),
+                                result.seconds
+                            );
+                        }
+                        SeedResult {
+                            seed,
+                            result,
+                            error,
+                        }
+                    });
+                if let Ok(mut v) = results.lock() {
+                    v.push(r);
+                }
+            });
+        }
+    });
+    let wall = start.elapsed().as_secs_f64();
+    let mut done = Vec::new();
+    for r in results.into_inner().map_err(|_| "a seed's run panicked")? {
+        done.push(r?);
+    }
+    done.sort_by_key(|r| r.seed);
+    if single {
+        let r = done.first().ok_or("no seed ran")?;
+        let summary = r.summary(optimizer, &truth);
+        write(
+            &args.out.join("summary.json"),
+            &serde_json::to_string_pretty(&summary)?,
+        )?;
+        println!(
+            "seed {}: w = {:.4?}, e_r = {:.4}, {} lower-level solves, {:.1} s",
+            r.seed,
+            r.result.best_weights,
+            r.error,
+            r.result.history.len(),
+            r.result.seconds
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    // The multi-seed run: per-seed summaries, the combined history, the table.
+    let mut combined = String::from("seed,w1,w2,w3,w4,loss,status,iterations,seconds\n");
+    for r in &done {
+        write(
+            &args
+                .out
+                .join(format!("seed-{}", r.seed))
+                .join("summary.json"),
+            &serde_json::to_string_pretty(&r.summary(optimizer, &truth))?,
+        )?;
+        for h in &r.result.history {
+            let w: Vec<String> = h.weights.iter().map(|v| format!("{v:.17e}")).collect();
+            combined += &format!(
+                "{},{},{:.17e},{},{},{:.6}\n",
+                r.seed,
+                w.join(","),
+                h.loss,
+                h.status,
+                h.iterations,
+                h.seconds
+            );
+        }
+    }
+    write(&args.out.join("history.csv"), &combined)?;
+    let errors: Vec<f64> = done.iter().map(|r| r.error).collect();
+    let (mean, sd) = mean_sd(&errors);
+    let d = truth.len();
+    let mean_w: Vec<f64> = (0..d)
+        .map(|j| {
+            done.iter()
+                .map(|r| r.result.best_weights.get(j).copied().unwrap_or(f64::NAN))
+                .sum::<f64>()
+                / done.len().max(1) as f64
+        })
+        .collect();
+    let summary = json!({
+        "optimizer": optimizer.name(),
+        "truth": truth,
+        "weights": mean_w,
+        "weight_error": mean,
+        "weight_error_sd": sd,
+        "evaluations": done.iter().map(|r| r.result.history.len()).sum::<usize>(),
+        "evaluations_per_seed": done.iter().map(|r| r.result.history.len()).max().unwrap_or(0),
+        "best_loss": done.iter().map(|r| r.result.best_loss).fold(f64::INFINITY, f64::min),
+        "solve_seconds": wall,
+        "seeds": done.iter().map(|r| r.summary(optimizer, &truth)).collect::<Vec<_>>(),
+    });
+    write(
+        &args.out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
+    let t = table(&done, &truth, optimizer);
+    write(&args.out.join("table.md"), &t)?;
+    print!("{t}");
+    println!("\n{} seeds in {wall:.1} s", done.len());
+    Ok(ExitCode::SUCCESS)
+}

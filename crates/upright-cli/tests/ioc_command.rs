@@ -1,0 +1,173 @@
+//! `upright ioc` as a user runs it, on small budgets (the full study is a benchmark).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn upright(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_upright"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn study() -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../studies/ioc_general.toml")
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("upright-ioc-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn lines(p: &Path) -> usize {
+    std::fs::read_to_string(p).unwrap().lines().count()
+}
+
+#[test]
+fn one_seed_writes_summary_and_history_and_restarts() {
+    let out = temp("one");
+    let o = out.to_string_lossy().into_owned();
+    let args = [
+        "ioc",
+        &study(),
+        "--out",
+        &o,
+        "--seed",
+        "2",
+        "--budget",
+        "14",
+        "--quiet",
+    ];
+    let r = upright(&args);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["evaluations"], 14);
+    let w: Vec<f64> = s["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(w.len(), 4);
+    assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+    let e = s["weight_error"].as_f64().unwrap();
+    assert!(e > 0.0 && e < 1.0, "{e}");
+    assert!(s["best_loss"].as_f64().unwrap() >= 0.0);
+    assert!(s["solve_seconds"].as_f64().unwrap() > 0.0);
+    assert_eq!(lines(&out.join("history.csv")), 15);
+    // Run again: everything is replayed from the history, no solve is repeated.
+    let again = upright(&args);
+    assert!(again.status.success());
+    assert_eq!(lines(&out.join("history.csv")), 15);
+    let s2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s2["weights"], s["weights"]);
+    // Another seed into the same folder does not replay this seed's history.
+    let other = upright(&[
+        "ioc",
+        &study(),
+        "--out",
+        &o,
+        "--seed",
+        "3",
+        "--budget",
+        "14",
+        "--quiet",
+    ]);
+    assert!(!other.status.success());
+    let e = String::from_utf8_lossy(&other.stderr);
+    assert!(
+        e.contains("history.csv") && e.contains("another run"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn all_seeds_write_the_table_and_baselines_run() {
+    let out = temp("all");
+    let study_file = out.join("study.toml");
+    let text = std::fs::read_to_string(study())
+        .unwrap()
+        .replace("seeds = [1, 2, 3, 4, 5, 6]", "seeds = [1, 2]")
+        .replace("budget = 100 ", "budget = 12 ");
+    std::fs::write(&study_file, text).unwrap();
+    let o = out.join("bayes").to_string_lossy().into_owned();
+    let r = upright(&["ioc", &study_file.to_string_lossy(), "--out", &o]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(stderr.contains("seed 2: evaluation   12/12"), "{stderr}");
+    assert!(stderr.contains("best") && stderr.contains("s/evaluation"));
+    let table = std::fs::read_to_string(out.join("bayes/table.md")).unwrap();
+    assert!(
+        table.contains("| Mean |") && table.contains("| SD |"),
+        "{table}"
+    );
+    assert!(table.contains("| 1 |") && table.contains("| 2 |"));
+    assert_eq!(lines(&out.join("bayes/history.csv")), 1 + 2 * 12);
+    for opt in ["pso", "ga"] {
+        let o = out.join(opt).to_string_lossy().into_owned();
+        let r = upright(&[
+            "ioc",
+            &study_file.to_string_lossy(),
+            "--out",
+            &o,
+            "--seed",
+            "1",
+            "--optimizer",
+            opt,
+            "--budget",
+            "50",
+            "--quiet",
+        ]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join(opt).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(s["evaluations"], 50);
+        assert_eq!(s["optimizer"], opt);
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_misspelt_key_names_the_key_and_the_file() {
+    let out = temp("bad");
+    let bad = out.join("bad.toml");
+    let text = std::fs::read_to_string(study())
+        .unwrap()
+        .replace("batch = 2", "bacth = 2");
+    std::fs::write(&bad, text).unwrap();
+    let r = upright(&[
+        "ioc",
+        &bad.to_string_lossy(),
+        "--out",
+        &out.to_string_lossy(),
+    ]);
+    assert!(!r.status.success());
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(e.contains("bacth") && e.contains("bad.toml"), "{e}");
+    // A value out of range is named too.
+    let text = std::fs::read_to_string(study()).unwrap().replace(
+        "weights = [0.1, 0.2, 0.3, 0.4]",
+        "weights = [0.1, 0.2, 0.3]",
+    );
+    std::fs::write(&bad, text).unwrap();
+    let r = upright(&[
+        "ioc",
+        &bad.to_string_lossy(),
+        "--out",
+        &out.to_string_lossy(),
+    ]);
+    assert!(!r.status.success());
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(e.contains("truth.weights") && e.contains("bad.toml"), "{e}");
+    let _ = std::fs::remove_dir_all(&out);
+}

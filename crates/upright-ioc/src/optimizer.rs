@@ -1,0 +1,101 @@
+//! The upper-level optimisers behind one ask/tell interface, so the bilevel driver (batches,
+//! history, restart) is the same for the Bayesian optimiser and the PSO / GA baselines.
+
+use crate::bayes::{BayesOpt, BayesSettings};
+use crate::ga::{Ga, GaSettings};
+use crate::pso::{Pso, PsoSettings};
+use serde::{Deserialize, Serialize};
+
+/// A minimiser on the unit cube that proposes points and is told their values.
+pub trait AskTell {
+    /// Up to `q` points to evaluate next (at least one). Every point handed out must be
+    /// told before the next call.
+    fn ask(&mut self, q: usize) -> Vec<Vec<f64>>;
+    /// The value `y` at `x` (a point from the last `ask`, in order).
+    fn tell(&mut self, x: Vec<f64>, y: f64);
+}
+
+/// Which upper-level optimiser runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OptimizerKind {
+    /// Gaussian-process Bayesian optimisation (default).
+    #[default]
+    Bayes,
+    /// Particle swarm.
+    Pso,
+    /// Genetic algorithm.
+    Ga,
+}
+
+impl OptimizerKind {
+    /// The name used in files and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            OptimizerKind::Bayes => "bayes",
+            OptimizerKind::Pso => "pso",
+            OptimizerKind::Ga => "ga",
+        }
+    }
+
+    /// Parses a name as written by [`OptimizerKind::name`].
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "bayes" => Some(OptimizerKind::Bayes),
+            "pso" => Some(OptimizerKind::Pso),
+            "ga" => Some(OptimizerKind::Ga),
+            _ => None,
+        }
+    }
+}
+
+/// Settings of all three optimisers and the choice among them.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct OptimizerSettings {
+    /// The optimiser that runs.
+    pub kind: OptimizerKind,
+    /// Bayesian optimiser settings.
+    pub bayes: BayesSettings,
+    /// Particle-swarm settings.
+    pub pso: PsoSettings,
+    /// Genetic-algorithm settings.
+    pub ga: GaSettings,
+}
+
+impl OptimizerSettings {
+    /// The chosen optimiser in `dim` dimensions, seeded with `seed` (which replaces the
+    /// seed in its settings).
+    pub fn build(&self, dim: usize, seed: u64) -> Box<dyn AskTell + Send> {
+        match self.kind {
+            OptimizerKind::Bayes => Box::new(BayesOpt::new(
+                dim,
+                BayesSettings {
+                    seed,
+                    ..self.bayes.clone()
+                },
+            )),
+            OptimizerKind::Pso => Box::new(Pso::new(dim, self.pso.clone(), seed)),
+            OptimizerKind::Ga => Box::new(Ga::new(dim, self.ga.clone(), seed)),
+        }
+    }
+
+    /// The evaluation budget of the seed's reference for the chosen optimiser: `None` for
+    /// Bayes (the study sets it), swarm × iterations for PSO, population × generations
+    /// for the GA.
+    pub fn reference_budget(&self) -> Option<usize> {
+        match self.kind {
+            OptimizerKind::Bayes => None,
+            OptimizerKind::Pso => Some(self.pso.particles * self.pso.iterations),
+            OptimizerKind::Ga => Some(self.ga.population * self.ga.generations),
+        }
+    }
+}
+
+impl AskTell for BayesOpt {
+    fn ask(&mut self, q: usize) -> Vec<Vec<f64>> {
+        BayesOpt::ask(self, q)
+    }
+    fn tell(&mut self, x: Vec<f64>, y: f64) {
+        BayesOpt::tell(self, x, y)
+    }
+}
