@@ -24,8 +24,9 @@ pub struct LowerOutcome<W> {
 
 /// A lower level: predicts the motion for given weights and measures its loss.
 pub trait LowerLevel: Sync {
-    /// Warm-start data (for example the NLP point and multipliers).
-    type Warm: Clone + Send + Sync;
+    /// Warm-start data (for example the NLP point and multipliers); saved beside the history
+    /// so that a restarted run warm-starts exactly as the killed one did.
+    type Warm: Clone + Send + Sync + serde::Serialize + serde::de::DeserializeOwned;
     /// Number of weights.
     fn num_weights(&self) -> usize;
     /// Solves with `weights` (on the simplex), starting from `warm` when given.
@@ -186,6 +187,26 @@ fn progress_line(label: &str, evaluations: &[Evaluation], budget: usize, elapsed
     );
 }
 
+/// Folder of the warm starts saved beside `history` (`history.csv` -> `history.warm/`).
+pub fn warm_folder(history: &Path) -> std::path::PathBuf {
+    history.with_extension("warm")
+}
+
+fn warm_file(history: &Path, index: usize) -> std::path::PathBuf {
+    warm_folder(history).join(format!("{index:06}.json"))
+}
+
+fn save_warm<W: serde::Serialize>(history: &Path, index: usize, w: &W) -> std::io::Result<()> {
+    std::fs::create_dir_all(warm_folder(history))?;
+    let text = serde_json::to_string(w).map_err(std::io::Error::other)?;
+    std::fs::write(warm_file(history, index), text)
+}
+
+fn load_warm<W: serde::de::DeserializeOwned>(history: &Path, index: usize) -> Option<W> {
+    let text = std::fs::read_to_string(warm_file(history, index)).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
 /// Runs the chosen upper-level optimiser over the weight simplex with `lower` as the lower level.
 /// With `history`, evaluations already in the file are reused (and not repeated) and new
 /// ones appended as they finish.
@@ -234,6 +255,15 @@ pub fn run<L: LowerLevel>(
                 }
             }
         }
+        let first = evaluations.len();
+        let mut batch_warm: Vec<Option<L::Warm>> = vec![None; q];
+        if lower.uses_warm_start() {
+            for (i, w) in batch_warm.iter_mut().enumerate() {
+                if results[i].is_some() {
+                    *w = history.and_then(|h| load_warm(h, first + i));
+                }
+            }
+        }
         let pending: Vec<usize> = (0..q).filter(|&i| results[i].is_none()).collect();
         let outcomes: Vec<(usize, LowerOutcome<L::Warm>, f64)> = std::thread::scope(|s| {
             let handles: Vec<_> = pending
@@ -261,11 +291,20 @@ pub fn run<L: LowerLevel>(
                 iterations: o.iterations,
                 seconds: secs,
             };
-            append(history, d, &e)?;
+            // The warm start is saved before its history row, so a row never lacks it.
             if let Some(wm) = o.warm.filter(|_| lower.uses_warm_start()) {
-                warm.push((weights[i].clone(), wm));
+                if let Some(h) = history {
+                    save_warm(h, first + i, &wm)?;
+                }
+                batch_warm[i] = Some(wm);
             }
+            append(history, d, &e)?;
             results[i] = Some(e);
+        }
+        for (i, w) in batch_warm.into_iter().enumerate() {
+            if let Some(w) = w {
+                warm.push((weights[i].clone(), w));
+            }
         }
         for (i, r) in results.into_iter().enumerate() {
             let e = r.unwrap_or(Evaluation {

@@ -20,11 +20,13 @@ use upright_ocp::{
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LowerStart {
-    /// From the given trajectories (default): deterministic in the weights.
-    #[default]
+    /// From the given trajectories: deterministic in the weights (measured over six seeds:
+    /// mean e_r 0.0008 against 0.0022 for `Nearest`, see BENCHMARKS.md).
     Data,
     /// From the solution (primal and dual) at the nearest weights already evaluated, or
-    /// from the data for the first solves: fewer iterations, but path dependent.
+    /// from the data for the first solves (default, as issue 7 asks): fewer iterations, but
+    /// path dependent.
+    #[default]
     Nearest,
     /// From the seed's guess (states at `x(0)`, control zero) every time.
     Cold,

@@ -58,7 +58,7 @@ impl Default for Lower {
     fn default() -> Self {
         Self {
             intervals: 50,
-            start: LowerStart::Data,
+            start: LowerStart::Nearest,
         }
     }
 }
