@@ -6,6 +6,7 @@ mod example;
 mod ioc;
 mod model;
 mod print;
+mod process;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -28,6 +29,9 @@ enum Command {
     Model(model::ModelArgs),
     /// Static posture with some coordinates locked: free fall, direct static solve, or both.
     Equilibrium(equilibrium::EquilibriumArgs),
+    /// Process measured joint angles into a ground truth: filter, differentiate, cut at
+    /// motion onset and end, normalise time, average trials.
+    Process(process::ProcessArgs),
     /// Inverse optimal control: recover objective weights from a study file (TOML).
     Ioc(ioc::IocArgs),
 }
@@ -43,6 +47,7 @@ fn main() -> ExitCode {
         Command::Model(a) => model::run(&a),
         Command::Equilibrium(a) => equilibrium::run(&a),
         Command::Ioc(a) => ioc::run(&a),
+        Command::Process(a) => process::run(&a),
     };
     match result {
         Ok(code) => code,

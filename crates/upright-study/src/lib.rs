@@ -2,4 +2,5 @@
 //! optimal control problems (in progress: the torque-driven implicit formulation).
 #![warn(missing_docs)]
 
+pub mod process;
 pub mod torque_driven;

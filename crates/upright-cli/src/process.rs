@@ -1,0 +1,81 @@
+//! `upright process`: measured joint angles to a normalised mean ± SD ground truth.
+
+use crate::CliError;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use upright_study::process::{process_trials, read_table, ProcessSettings};
+
+/// Arguments of `upright process`.
+#[derive(Debug, Args)]
+pub struct ProcessArgs {
+    /// Trials: `.sto`, `.mot` or CSV files of joint angles over time (first column `time`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Output folder: `processed.csv` (percent, `<name>_mean`, `<name>_sd`) and `trials.csv`.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Low-pass cut-off of the zero-lag 4th-order Butterworth filter (Hz).
+    #[arg(long, default_value_t = 6.0)]
+    pub cutoff: f64,
+    /// Joint speed marking motion onset (any joint above) and end (all below), deg/s.
+    #[arg(long, default_value_t = 2.0)]
+    pub threshold: f64,
+    /// Points of the normalised time axis (0-100 %).
+    #[arg(long, default_value_t = 101)]
+    pub points: usize,
+    /// The angles are in radians (default: the `inDegrees` header, degrees for CSV).
+    #[arg(long)]
+    pub radians: bool,
+}
+
+/// Runs `upright process`.
+pub fn run(args: &ProcessArgs) -> Result<ExitCode, CliError> {
+    if args.cutoff.is_nan()
+        || args.cutoff <= 0.0
+        || args.threshold.is_nan()
+        || args.threshold <= 0.0
+    {
+        return Err("--cutoff and --threshold must be greater than zero".into());
+    }
+    let mut tables = Vec::new();
+    for f in &args.files {
+        tables.push((f.display().to_string(), read_table(f)?));
+    }
+    let settings = ProcessSettings {
+        cutoff_hz: args.cutoff,
+        threshold_deg_per_s: args.threshold,
+        points: args.points,
+        degrees: args.radians.then_some(false),
+    };
+    let (trials, summary) = process_trials(&tables, &settings)?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let processed = args.out.join("processed.csv");
+    std::fs::write(&processed, summary.to_csv())
+        .map_err(|e| format!("cannot write {}: {e}", processed.display()))?;
+    let mut t = String::from("file,onset_s,end_s,duration_s\n");
+    println!(
+        "{:<40} {:>9} {:>9} {:>9}",
+        "trial", "onset s", "end s", "duration"
+    );
+    for ((label, _), tr) in tables.iter().zip(&trials) {
+        t += &format!("{label},{},{},{}\n", tr.onset, tr.end, tr.end - tr.onset);
+        println!(
+            "{label:<40} {:>9.3} {:>9.3} {:>9.3}",
+            tr.onset,
+            tr.end,
+            tr.end - tr.onset
+        );
+    }
+    let list = args.out.join("trials.csv");
+    std::fs::write(&list, t).map_err(|e| format!("cannot write {}: {e}", list.display()))?;
+    println!(
+        "{} trial(s), {} variable(s), {} points: {}",
+        summary.trials,
+        summary.names.len(),
+        summary.percent.len(),
+        processed.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,99 @@
+//! Natural cubic splines through samples, with first derivatives.
+
+/// A natural cubic spline (zero second derivative at both ends).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CubicSpline {
+    t: Vec<f64>,
+    y: Vec<f64>,
+    /// Second derivatives at the knots.
+    m: Vec<f64>,
+}
+
+impl CubicSpline {
+    /// Through the points `(t_i, y_i)`; `t` strictly increasing, at least 2 points.
+    pub fn new(t: &[f64], y: &[f64]) -> Option<Self> {
+        let n = t.len();
+        if n < 2
+            || y.len() != n
+            || t.windows(2)
+                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
+            return None;
+        }
+        let mut m = vec![0.0; n];
+        if n > 2 {
+            // Tridiagonal system for the interior second derivatives (Thomas algorithm).
+            let k = n - 2;
+            let mut diag = vec![0.0; k];
+            let mut upper = vec![0.0; k];
+            let mut rhs = vec![0.0; k];
+            for i in 0..k {
+                let (h0, h1) = (t[i + 1] - t[i], t[i + 2] - t[i + 1]);
+                diag[i] = 2.0 * (h0 + h1);
+                upper[i] = h1;
+                rhs[i] = 6.0 * ((y[i + 2] - y[i + 1]) / h1 - (y[i + 1] - y[i]) / h0);
+            }
+            for i in 1..k {
+                let lower = t[i + 1] - t[i];
+                let f = lower / diag[i - 1];
+                diag[i] -= f * upper[i - 1];
+                rhs[i] -= f * rhs[i - 1];
+            }
+            m[k] = rhs[k - 1] / diag[k - 1];
+            for i in (0..k - 1).rev() {
+                m[i + 1] = (rhs[i] - upper[i] * m[i + 2]) / diag[i];
+            }
+        }
+        Some(Self {
+            t: t.to_vec(),
+            y: y.to_vec(),
+            m,
+        })
+    }
+
+    fn interval(&self, x: f64) -> usize {
+        match self.t.partition_point(|&ti| ti <= x) {
+            0 => 0,
+            p => (p - 1).min(self.t.len() - 2),
+        }
+    }
+
+    /// Value and first derivative at `x` (extrapolated from the end intervals outside).
+    pub fn eval(&self, x: f64) -> (f64, f64) {
+        let i = self.interval(x);
+        let h = self.t[i + 1] - self.t[i];
+        let (a, b) = ((self.t[i + 1] - x) / h, (x - self.t[i]) / h);
+        let (m0, m1) = (self.m[i], self.m[i + 1]);
+        let v = a * self.y[i]
+            + b * self.y[i + 1]
+            + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+        let d = (self.y[i + 1] - self.y[i]) / h - (3.0 * a * a - 1.0) * h * m0 / 6.0
+            + (3.0 * b * b - 1.0) * h * m1 / 6.0;
+        (v, d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_and_differentiates() {
+        let t: Vec<f64> = (0..40).map(|i| i as f64 * 0.05).collect();
+        let y: Vec<f64> = t.iter().map(|x| x.sin()).collect();
+        let s = CubicSpline::new(&t, &y).unwrap();
+        for k in 0..t.len() {
+            assert!((s.eval(t[k]).0 - y[k]).abs() < 1e-12);
+        }
+        for x in [0.3, 0.77, 1.21] {
+            let (v, d) = s.eval(x);
+            assert!((v - x.sin()).abs() < 1e-5, "{x}");
+            assert!((d - x.cos()).abs() < 1e-3, "{x}: {d}");
+        }
+        // A straight line is reproduced exactly, slope included.
+        let l = CubicSpline::new(&[0.0, 1.0, 3.0], &[1.0, 3.0, 7.0]).unwrap();
+        let (v, d) = l.eval(2.0);
+        assert!((v - 5.0).abs() < 1e-12 && (d - 2.0).abs() < 1e-12);
+        assert!(CubicSpline::new(&[0.0, 0.0], &[1.0, 2.0]).is_none());
+    }
+}
