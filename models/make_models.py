@@ -31,7 +31,24 @@ CONTACT = dict(
     hertz_smoothing=300.0,
     hunt_crossley_smoothing=50.0,
 )
-FOOT_SPHERE_RADIUS = 0.02
+# Foot spheres on the calcaneus frame, heel (1) to toe tip (6): (x, lowest point y, radius) m.
+# See README.md ("Foot contact") for the reasoning; measured with `upright equilibrium`.
+FOOT_X = [0.02 + i * 0.038 for i in range(6)]  # heel (x = 0.02) to toe tip (0.21)
+# Lowest point of 2D_gait's heel sphere (centre y 0.0104, radius 0.035): the heel's sole.
+HEEL_SOLE_Y = 0.010435842527310599 - 0.035
+HEEL_DROP = 0.010  # m: heel contact (1) below the forefoot contact (5), shod foot
+ARCH_RISE = 0.004  # m: midfoot spheres 2-4 above the heel-forefoot line (foot arch)
+FOOT_RADII = [0.030, 0.025, 0.025, 0.025, 0.025, 0.025]
+# Angle of the heel-forefoot line in the calcaneus frame (rises towards the toes).
+SOLE_ANGLE = math.atan(HEEL_DROP / (FOOT_X[4] - FOOT_X[0]))
+FOOT_SPHERES = [
+    (
+        x,
+        HEEL_SOLE_Y + math.tan(SOLE_ANGLE) * (x - FOOT_X[0]) + (ARCH_RISE if i in (1, 2, 3) else 0.0),
+        FOOT_RADII[i],
+    )
+    for i, x in enumerate(FOOT_X)
+]
 SEAT_SPHERE_RADIUS = 0.05
 # Ischial tuberosities in the pelvis frame (m): posterior-inferior of the hip centres.
 SEAT_SPHERES = [("1", (-0.12, -0.10, 0.06)), ("2", (-0.12, -0.10, -0.06))]
@@ -186,16 +203,10 @@ def spring_xml(coord):
 
 
 def foot_spheres():
-    """Six sphere centres on the calcaneus frame, heel to toe tip, on 2D_gait's sole line."""
-    # Sole line through the lowest points of 2D_gait's heel and front spheres (calcn frame).
-    heel = (0.031307527581931796, 0.010435842527310599 - 0.035)
-    front = (0.17740932296428019, -0.015653763790965898 - 0.015)
-    slope = (front[1] - heel[1]) / (front[0] - heel[0])
+    """Six spheres on the calcaneus frame, heel to toe tip: [(centre, radius)]."""
     out = []
-    for i in range(6):
-        x = 0.02 + i * 0.038
-        y = heel[1] + slope * (x - heel[0]) + FOOT_SPHERE_RADIUS
-        out.append((x, y, 0.0))
+    for x, bottom, radius in FOOT_SPHERES:
+        out.append(((x, bottom + radius, 0.0), radius))
     return out
 
 
@@ -314,8 +325,8 @@ def build(name, amputated, seat_height, defaults):
             label, frame = "PF", f"prosthetic_foot_{side}"
         else:
             label, frame = "IF", f"calcn_{side}"
-        for i, loc in enumerate(foot_spheres()):
-            spheres.append((f"{label}{i + 1}", frame, loc, FOOT_SPHERE_RADIUS, "floor"))
+        for i, (loc, radius) in enumerate(foot_spheres()):
+            spheres.append((f"{label}{i + 1}", frame, loc, radius, "floor"))
     seat_label = "S" if amputated else "B"
     for k, loc in SEAT_SPHERES:
         spheres.append((f"{seat_label}{k}", "pelvis", loc, SEAT_SPHERE_RADIUS, "seat"))
@@ -333,7 +344,8 @@ def build(name, amputated, seat_height, defaults):
 
 
 def sitting_pose():
-    ankle = -(SIT["tilt"] + SIT["hip"] + SIT["knee"])
+    # Feet flat: the heel-forefoot line of the sole horizontal.
+    ankle = -(SIT["tilt"] + SIT["hip"] + SIT["knee"]) - SOLE_ANGLE
     pose = {"pelvis_tilt": SIT["tilt"], "lumbar": SIT["lumbar"]}
     for s in ("l", "r"):
         pose[f"hip_flexion_{s}"] = SIT["hip"]

@@ -60,13 +60,14 @@ fn main() {
         ("hip_flexion_r", 0.0),
         ("knee_angle_l", 0.0),
         ("knee_angle_r", 0.0),
-        ("ankle_angle_l", 7.0),
-        ("ankle_angle_r", 7.0),
+        ("ankle_angle_l", 0.0),
+        ("ankle_angle_r", 0.0),
     ]);
     let seat = ContactSelection::Only(vec!["seat".into(), "ground".into()]);
     let ground = ContactSelection::Only(vec!["ground".into()]);
     let stand_opts = EquilibriumOptions {
-        guess: vec![("pelvis_tilt".into(), (-4.6_f64).to_radians())],
+        // Feet flat: the sole's heel-forefoot line rises 3.76° towards the toes.
+        guess: vec![("pelvis_tilt".into(), (-3.76_f64).to_radians())],
         ..EquilibriumOptions::default()
     };
     let cases = [

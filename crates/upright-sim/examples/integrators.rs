@@ -120,15 +120,15 @@ fn main() {
         ("knee_angle_l", -85.0),
         ("knee_angle_r", -85.0),
     ];
-    // Healthy model standing: intact ankles at 7° (see the crate's tests).
+    // Healthy model standing at the seed's locks: ankles at 0 (see the crate's tests).
     let standing = [
         ("lumbar", -10.0),
         ("hip_flexion_l", 0.0),
         ("hip_flexion_r", 0.0),
         ("knee_angle_l", 0.0),
         ("knee_angle_r", 0.0),
-        ("ankle_angle_l", 7.0),
-        ("ankle_angle_r", 7.0),
+        ("ankle_angle_l", 0.0),
+        ("ankle_angle_r", 0.0),
     ];
     let chosen: &[(&str, f64)] = if stand { &standing } else { &sit };
     let locks: Vec<(String, f64)> = chosen
@@ -150,7 +150,8 @@ fn main() {
     let nf = sys.nfree();
     let mut guess = m.default_q();
     if stand {
-        guess[0] = (-4.6_f64).to_radians();
+        // Feet flat: the sole's heel-forefoot line rises 3.76° towards the toes.
+        guess[0] = (-3.76_f64).to_radians();
     }
     let (q, _, _) = sys.fill(0.0, &sys.free_part(&guess), &vec![0.0; nf], &vec![0.0; nf]);
     let Ok(start) = lift_clear(&sys, &q, 0.005) else {

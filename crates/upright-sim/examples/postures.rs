@@ -3,8 +3,8 @@
 //!
 //! Run: `cargo run --release -p upright-sim --example postures [OUT_DIR]`; `METHOD=static`
 //! runs the static solve only; `STAND_ANKLE=<deg>` sets the locked intact ankle when
-//! standing (default 7°: at the seed's 0° the project models have no stable standing
-//! posture; the amputee models have none at 7° either).
+//! standing (default 0°, the seed's; the start is feet flat, the body leaning forward by
+//! the sole's 3.76° heel-forefoot slope plus the ankle angle).
 
 use std::path::PathBuf;
 use upright_model::{read_file, ReadOptions};
@@ -47,12 +47,12 @@ fn locks(model: &str, sitting: bool) -> Vec<(String, f64)> {
     l
 }
 
-/// Intact ankle angle when standing (degrees): `STAND_ANKLE`, default 7.
+/// Intact ankle angle when standing (degrees): `STAND_ANKLE`, default 0 (the seed's).
 fn stand_ankle() -> f64 {
     std::env::var("STAND_ANKLE")
         .ok()
         .and_then(|s| s.parse::<f64>().ok())
-        .unwrap_or(7.0)
+        .unwrap_or(0.0)
 }
 
 fn main() {
@@ -79,7 +79,7 @@ fn main() {
                 guess: if sitting {
                     Vec::new()
                 } else {
-                    vec![("pelvis_tilt".into(), (2.4 - stand_ankle()).to_radians())]
+                    vec![("pelvis_tilt".into(), (-3.76 - stand_ankle()).to_radians())]
                 },
                 ..EquilibriumOptions::default()
             };

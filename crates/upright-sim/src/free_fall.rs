@@ -5,7 +5,9 @@ use crate::error::{Result, SimError};
 use crate::lift::lift_clear;
 use crate::linalg::max_abs;
 use crate::simulate::{simulate, Outcome, Progress, SimOptions, StopReason};
+use crate::statics::floor::through_floor;
 use crate::system::System;
+use upright_model::dynamics::InverseDynamics;
 
 /// Settings of [`free_fall`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,6 +82,24 @@ pub fn free_fall(
             outcome.time,
             max_abs(&speeds),
             names.get(k).cloned().unwrap_or_default()
+        )));
+    }
+    // At rest on the spheres, but with the body through the floor (tipped over about the
+    // feet until the centre of mass is below the ground, e.g. upside down under it): the
+    // same rule as the static search's, so both methods reject the same postures.
+    let mut ws = InverseDynamics::workspace();
+    let zeros = vec![0.0; nf];
+    sys.residual(
+        outcome.time,
+        &sys.free_part(&outcome.q),
+        &zeros,
+        &zeros,
+        &mut ws,
+    );
+    if let Some(why) = through_floor(sys, &ws) {
+        return Err(no(format!(
+            "at rest at t = {:.3} s, but {why}",
+            outcome.time
         )));
     }
     Ok(FreeFall { start, outcome })

@@ -1,5 +1,6 @@
-//! The project's models come to rest sitting (all three) and standing (healthy), the two
-//! methods agree, and requests without an equilibrium end with a clear error.
+//! The project's models come to rest sitting and standing at the seed's locks (all three),
+//! the two methods agree, the spheres the sit-to-stand studies bound to [3, 500] N carry
+//! load at both ends, and requests without an equilibrium end with a clear error.
 
 mod common;
 
@@ -11,6 +12,36 @@ use upright_sim::{
 
 fn seat_and_ground() -> ContactSelection {
     ContactSelection::Only(vec!["seat".into(), "ground".into()])
+}
+
+/// The spheres the sit-to-stand studies bound to [3, 500] N: heel (1) and forefoot (5) of
+/// each foot.
+fn bounded_spheres(name: &str) -> [&'static str; 4] {
+    if name.contains("amputee") {
+        ["IF1", "IF5", "PF1", "PF5"]
+    } else {
+        ["LF1", "LF5", "RF1", "RF5"]
+    }
+}
+
+/// Every run's vertical force on each bounded sphere is at least `min` newtons.
+fn check_sphere_loads(name: &str, r: &EquilibriumReport, min: f64) {
+    for run in &r.runs {
+        for s in bounded_spheres(name) {
+            let fy = run.contact_forces.get(s).map_or(f64::NAN, |f| f[1]);
+            assert!(fy >= min, "{name} {}: {s} carries {fy} N", run.method);
+        }
+    }
+}
+
+/// The free coordinates' start for standing: feet flat (the heel-forefoot line of the sole
+/// rises 3.76° towards the toes in the calcaneus frame, so with the ankles at 0 the body
+/// leans that much forward); the defaults are the sitting pose.
+fn standing_guess() -> EquilibriumOptions {
+    EquilibriumOptions {
+        guess: vec![("pelvis_tilt".into(), (-3.76_f64).to_radians())],
+        ..EquilibriumOptions::default()
+    }
 }
 
 fn check_balanced(r: &EquilibriumReport) {
@@ -70,6 +101,8 @@ fn every_project_model_sits_at_rest_and_methods_agree() {
             seat < 0.95 * ff.body_weight_newtons,
             "{name}: seat carries {seat}"
         );
+        // The study's start satisfies its own [3, 500] N bound, with a margin.
+        check_sphere_loads(name, &r, 5.0);
     }
 }
 
@@ -78,15 +111,12 @@ fn healthy_model_stands_at_rest() {
     let name = "sts_healthy_planar.osim";
     let m = read_file(common::model(name), ReadOptions::default());
     let m = m.unwrap_or_else(|e| panic!("{e}"));
-    // Upright start, feet about flat (the defaults are the sitting pose).
-    let opts = EquilibriumOptions {
-        guess: vec![("pelvis_tilt".into(), (-4.6_f64).to_radians())],
-        ..EquilibriumOptions::default()
-    };
+    // Upright start, feet flat (the defaults are the sitting pose).
+    let opts = standing_guess();
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("stand_healthy");
     let r = equilibrium_model(
         m,
-        &common::standing(name, 7.0),
+        &common::standing(name, 0.0),
         &ContactSelection::Only(vec!["ground".into()]),
         Method::Both,
         &opts,
@@ -170,30 +200,64 @@ fn nothing_to_stand_on_has_no_equilibrium() {
 }
 
 #[test]
-fn seed_standing_locks_topple_the_project_models() {
-    // With the intact ankles locked at 0 the sole-flat body leans 2.4° back and its centre
-    // of mass is behind the heel spheres: no stable standing posture.
+fn every_project_model_stands_at_the_seed_locks_and_methods_agree() {
+    // Lumbar 10° of flexion, hips and knees 0, intact ankles 0, prosthetic ankle free on
+    // its spring; only the ground.
+    for name in common::MODELS {
+        let m = read_file(common::model(name), ReadOptions::default());
+        let m = m.unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = equilibrium_model(
+            m,
+            &common::standing(name, 0.0),
+            &ContactSelection::Only(vec!["ground".into()]),
+            Method::Both,
+            &standing_guess(),
+            None,
+            &mut |_| {},
+        );
+        let r = r.unwrap_or_else(|e| panic!("{name}: {e}"));
+        check_balanced(&r);
+        for run in &r.runs {
+            let ty = run.coordinates["pelvis_ty"];
+            // The seed found 0.95 m.
+            assert!(
+                (0.90..0.97).contains(&ty),
+                "{name} {}: pelvis height {ty}",
+                run.method
+            );
+            // Leaning forward over the feet, not toppled.
+            let tilt = run.coordinates["pelvis_tilt"].to_degrees();
+            assert!(
+                (-8.0..0.0).contains(&tilt),
+                "{name} {}: tilt {tilt}°",
+                run.method
+            );
+        }
+        check_sphere_loads(name, &r, 3.0);
+    }
+}
+
+#[test]
+fn free_fall_that_topples_through_the_floor_is_no_equilibrium() {
+    // Dropped leaning 6° forward (feet toes-down), the healthy model rolls over its toes and
+    // comes to rest with its body under the floor, hanging on the foot spheres: no
+    // equilibrium, as for the static search.
     let name = "sts_healthy_planar.osim";
-    let r = equilibrium(
-        &common::model(name),
+    let m = read_file(common::model(name), ReadOptions::default());
+    let m = m.unwrap_or_else(|e| panic!("{e}"));
+    let opts = EquilibriumOptions {
+        guess: vec![("pelvis_tilt".into(), (-6.0_f64).to_radians())],
+        ..EquilibriumOptions::default()
+    };
+    let r = equilibrium_model(
+        m,
         &common::standing(name, 0.0),
         &ContactSelection::Only(vec!["ground".into()]),
-        Method::Static,
-        None,
-        &mut |_| {},
-    );
-    no_equilibrium(r, "standing, ankles at 0");
-    // The amputee models: the prosthetic spring (rest angle 0) pulls the body back over
-    // its heels even with the intact ankle at 7°, where the healthy model stands.
-    let name = "sts_amputee_left.osim";
-    let r = equilibrium(
-        &common::model(name),
-        &common::standing(name, 7.0),
-        &ContactSelection::Only(vec!["ground".into()]),
         Method::FreeFall,
+        &opts,
         None,
         &mut |_| {},
     );
-    let msg = no_equilibrium(r, "amputee standing");
-    assert!(msg.contains("fell through the floor"), "{msg}");
+    let msg = no_equilibrium(r, "toppled free fall");
+    assert!(msg.contains("centre of mass"), "{msg}");
 }

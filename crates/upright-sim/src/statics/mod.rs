@@ -18,7 +18,7 @@
 //! classified.
 
 mod descent;
-mod floor;
+pub(crate) mod floor;
 mod stability;
 
 pub use stability::Stability;
