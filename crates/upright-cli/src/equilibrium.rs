@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 use upright_model::{read_file, ReadOptions};
 use upright_sim::{equilibrium_model, ContactSelection, EquilibriumOptions, Method};
+use upright_study::study::{Phase, Study};
 
 /// Method as typed on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -29,11 +30,25 @@ impl From<MethodArg> for Method {
     }
 }
 
+/// End of the motion, for a study file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PhaseArg {
+    /// The start posture (`[postures.initial]`).
+    Initial,
+    /// The end posture (`[postures.final]`).
+    Final,
+}
+
 /// Arguments of `upright equilibrium`.
 #[derive(Debug, Args)]
 pub struct EquilibriumArgs {
-    /// The `.osim` model.
+    /// The `.osim` model, or a study file (`.toml`) with `[postures.initial]` and
+    /// `[postures.final]` (then `--phase` chooses one, and its locks, guesses, contacts and
+    /// method are used).
     pub model: PathBuf,
+    /// With a study file: which posture.
+    #[arg(long, value_enum)]
+    pub phase: Option<PhaseArg>,
     /// Locked coordinates, `name=value[deg]` separated by commas (radians or metres
     /// unless `deg` follows), e.g. `lumbar=-35deg,hip_flexion_l=60deg`.
     #[arg(long, default_value = "")]
@@ -46,9 +61,9 @@ pub struct EquilibriumArgs {
     /// (`ground` also names a half-space called `floor`); default all.
     #[arg(long)]
     pub contacts: Option<String>,
-    /// Method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Both)]
-    pub method: MethodArg,
+    /// Method (default: both for a model, the study's choice or free-fall for a study).
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
     /// Output folder for `equilibrium.json` and the `.sto` files.
     #[arg(long)]
     pub out: PathBuf,
@@ -82,21 +97,78 @@ pub fn parse_assignments(what: &str, text: &str) -> Result<Vec<(String, f64)>, C
     Ok(out)
 }
 
+/// What to solve: model, locks, guesses, contacts and method, from the command line or a
+/// study file.
+struct Request {
+    model: PathBuf,
+    locks: Vec<(String, f64)>,
+    guess: Vec<(String, f64)>,
+    contacts: ContactSelection,
+    method: Method,
+}
+
+fn request(args: &EquilibriumArgs) -> Result<Request, CliError> {
+    let is_study = args.model.extension().is_some_and(|e| e == "toml");
+    if is_study {
+        let Some(phase) = args.phase else {
+            return Err(format!(
+                "{} is a study file: give --phase initial or --phase final",
+                args.model.display()
+            )
+            .into());
+        };
+        if !args.lock.is_empty() || !args.guess.is_empty() || args.contacts.is_some() {
+            return Err("with a study file the locks, guesses and contacts come from the study; drop --lock, --guess and --contacts".into());
+        }
+        let study = Study::read(&args.model)?;
+        let p = study.postures.get(match phase {
+            PhaseArg::Initial => Phase::Initial,
+            PhaseArg::Final => Phase::Final,
+        });
+        let where_ = |e: String| format!("{}: postures: {e}", args.model.display());
+        return Ok(Request {
+            model: study.model_path(),
+            locks: p.locks().map_err(where_)?,
+            guess: p.guesses().map_err(where_)?,
+            contacts: p.contact_selection(),
+            method: args
+                .method
+                .map(Method::from)
+                .or(p.method)
+                .unwrap_or(Method::FreeFall),
+        });
+    }
+    if args.phase.is_some() {
+        return Err("--phase needs a study file (.toml) instead of a model".into());
+    }
+    Ok(Request {
+        model: args.model.clone(),
+        locks: parse_assignments("lock", &args.lock)?,
+        guess: parse_assignments("guess", &args.guess)?,
+        contacts: match &args.contacts {
+            None => ContactSelection::All,
+            Some(list) => ContactSelection::Only(
+                list.split(',')
+                    .map(str::trim)
+                    .filter(|s| !s.is_empty())
+                    .map(String::from)
+                    .collect(),
+            ),
+        },
+        method: args.method.map(Method::from).unwrap_or(Method::Both),
+    })
+}
+
 /// Runs `upright equilibrium`.
 pub fn run(args: &EquilibriumArgs) -> Result<ExitCode, CliError> {
-    let locks = parse_assignments("lock", &args.lock)?;
-    let guess = parse_assignments("guess", &args.guess)?;
-    let contacts = match &args.contacts {
-        None => ContactSelection::All,
-        Some(list) => ContactSelection::Only(
-            list.split(',')
-                .map(str::trim)
-                .filter(|s| !s.is_empty())
-                .map(String::from)
-                .collect(),
-        ),
-    };
-    let model = read_file(&args.model, ReadOptions::default())?;
+    let Request {
+        model,
+        locks,
+        guess,
+        contacts,
+        method,
+    } = request(args)?;
+    let model = read_file(&model, ReadOptions::default())?;
     let options = EquilibriumOptions {
         guess,
         ..Default::default()
@@ -116,7 +188,7 @@ pub fn run(args: &EquilibriumArgs) -> Result<ExitCode, CliError> {
         model,
         &locks,
         &contacts,
-        args.method.into(),
+        method,
         &options,
         Some(&args.out),
         &mut progress,

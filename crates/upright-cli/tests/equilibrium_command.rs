@@ -99,3 +99,42 @@ fn impossible_request_is_a_clear_error() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("12furlongs"));
 }
+
+#[test]
+fn study_file_phases_give_the_seed_postures() {
+    let out_dir = std::env::temp_dir().join(format!("upright-eq-study-{}", std::process::id()));
+    for (phase, height) in [("initial", 0.63), ("final", 0.93)] {
+        let dir = out_dir.join(phase);
+        let out = upright(&[
+            "equilibrium",
+            &repo("studies/sts_amputee_left.toml"),
+            "--phase",
+            phase,
+            "--method",
+            "both",
+            "--out",
+            &dir.to_string_lossy(),
+            "--quiet",
+        ]);
+        assert!(
+            out.status.success(),
+            "{phase}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("equilibrium.json")).unwrap())
+                .unwrap();
+        let ty = v["runs"][0]["coordinates"]["pelvis_ty"].as_f64().unwrap();
+        assert!((ty - height).abs() < 0.03, "{phase}: pelvis height {ty}");
+        assert!(v["max_coordinate_difference"].as_f64().unwrap() < 1e-4);
+    }
+    let missing = upright(&[
+        "equilibrium",
+        &repo("studies/sts_amputee_left.toml"),
+        "--out",
+        "x",
+    ]);
+    assert!(!missing.status.success());
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("--phase"));
+    let _ = std::fs::remove_dir_all(&out_dir);
+}

@@ -3,4 +3,5 @@
 #![warn(missing_docs)]
 
 pub mod process;
+pub mod study;
 pub mod torque_driven;
