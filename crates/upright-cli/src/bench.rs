@@ -96,6 +96,7 @@ fn measure(problem: Example, n: u32, args: &BenchArgs) -> Result<Row, OcpError> 
         umax: 20.0,
         tied_midpoint_controls: false,
         serial: args.serial,
+        hessian: crate::example::HessianArg::Exact,
         tolerance: 1e-8,
         max_iterations: 1000,
         json: false,

@@ -57,6 +57,15 @@ impl From<SolverArg> for Backend {
     }
 }
 
+/// Hessian of the Lagrangian as typed on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum HessianArg {
+    /// Exact, from dual numbers.
+    Exact,
+    /// Limited-memory BFGS approximation.
+    LimitedMemory,
+}
+
 /// Arguments of `upright example`.
 #[derive(Debug, Args)]
 pub struct ExampleArgs {
@@ -82,6 +91,9 @@ pub struct ExampleArgs {
     /// Convergence tolerance.
     #[arg(long, default_value_t = 1e-8)]
     pub tolerance: f64,
+    /// Hessian of the Lagrangian.
+    #[arg(long, value_enum, default_value_t = HessianArg::Exact)]
+    pub hessian: HessianArg,
     /// Iteration limit.
     #[arg(long, default_value_t = 1000)]
     pub max_iterations: usize,
@@ -121,6 +133,10 @@ pub fn solve_example(args: &ExampleArgs) -> Result<Solution, OcpError> {
         constraint_tolerance: args.tolerance,
         max_iterations: args.max_iterations,
         print_level: args.print_level,
+        hessian: match args.hessian {
+            HessianArg::Exact => upright_ocp::HessianMode::Exact,
+            HessianArg::LimitedMemory => upright_ocp::HessianMode::LimitedMemory,
+        },
         ..Default::default()
     };
     match args.problem {

@@ -29,6 +29,34 @@ fn json_output_has_the_documented_keys() {
 }
 
 #[test]
+fn limited_memory_hessian_reaches_the_same_objective() {
+    let out = upright(&[
+        "example",
+        "ioc-lower",
+        "--intervals",
+        "30",
+        "--hessian",
+        "limited-memory",
+        "--tolerance",
+        "1e-6",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let exact = upright(&["example", "ioc-lower", "--intervals", "30", "--json"]);
+    let e: serde_json::Value = serde_json::from_slice(&exact.stdout).unwrap();
+    let (a, b) = (
+        v["objective"].as_f64().unwrap(),
+        e["objective"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() / b < 1e-5, "{a} vs {b}");
+}
+
+#[test]
 fn human_summary_names_status_and_objective() {
     let out = upright(&[
         "example",
