@@ -1,22 +1,9 @@
 //! `upright equilibrium` as a user runs it.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn upright(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .to_string_lossy()
-        .into_owned()
-}
+use common::repo;
+use common::upright;
 
 const SITTING: &str =
     "lumbar=-35deg,hip_flexion_l=60deg,hip_flexion_r=60deg,knee_angle_l=-85deg,knee_angle_r=-85deg";

@@ -1,13 +1,8 @@
 //! The `upright example` command as a user runs it.
 
-use std::process::Command;
+mod common;
 
-fn upright(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::upright;
 
 #[test]
 fn json_output_has_the_documented_keys() {

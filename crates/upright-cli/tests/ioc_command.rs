@@ -1,14 +1,10 @@
 //! `upright ioc` as a user runs it, on small budgets (the full study is a benchmark).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn upright(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::upright;
+
+use std::path::{Path, PathBuf};
 
 fn study() -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -1,22 +1,11 @@
 //! The `upright model` commands as a user runs them.
 
+mod common;
+
+use common::repo;
+use common::upright;
+
 use std::path::PathBuf;
-use std::process::Command;
-
-fn upright(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .to_string_lossy()
-        .into_owned()
-}
 
 #[test]
 fn info_lists_bodies_contacts_and_mass() {
