@@ -5,6 +5,7 @@ mod equilibrium;
 mod example;
 mod ioc;
 mod model;
+mod predict;
 mod print;
 mod process;
 
@@ -34,6 +35,8 @@ enum Command {
     Process(process::ProcessArgs),
     /// Inverse optimal control: recover objective weights from a study file (TOML).
     Ioc(ioc::IocArgs),
+    /// Predict a motion from a study file: solution.sto, timeseries.csv, summary.json.
+    Predict(predict::PredictArgs),
 }
 
 /// Any error a subcommand reports.
@@ -48,6 +51,7 @@ fn main() -> ExitCode {
         Command::Equilibrium(a) => equilibrium::run(&a),
         Command::Ioc(a) => ioc::run(&a),
         Command::Process(a) => process::run(&a),
+        Command::Predict(a) => predict::run(&a),
     };
     match result {
         Ok(code) => code,

@@ -6,7 +6,7 @@ use upright_model::{read_file, ReadOptions};
 use upright_ocp::{
     Bounds, MidpointControls, Nlp, Ocp, Scheme, Trajectory, Transcription, TranscriptionSettings,
 };
-use upright_study::torque_driven::TorqueDriven;
+use upright_study::torque_driven::{Task, TorqueDriven};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path =
@@ -19,8 +19,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .map(|s| (s.to_string(), Bounds::new(3.0, 500.0)))
         .collect();
-    let (f, sb) = TorqueDriven::new(model, &spheres)?;
-    let spec = f.spec(1.0, &q0, &q0, &sb, 200.0, (1.0, 1e-3));
+    let f = TorqueDriven::new(model, &spheres, &[], 2.0)?;
+    let spec = f.spec(&Task {
+        duration: (1.0, 1.0),
+        q_start: q0.clone(),
+        q_end: q0.clone(),
+        free_at_end: vec![],
+        coordinate_bounds: vec![],
+        max_acceleration: 200.0,
+        weights: (1.0, 1e-3),
+    });
     let intervals = 10;
     let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
     ts.midpoint_controls = MidpointControls::Free;

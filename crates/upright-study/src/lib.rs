@@ -2,6 +2,10 @@
 //! optimal control problems (in progress: the torque-driven implicit formulation).
 #![warn(missing_docs)]
 
+pub mod guess;
+pub mod output;
+pub mod predict;
 pub mod process;
+pub mod results;
 pub mod study;
 pub mod torque_driven;

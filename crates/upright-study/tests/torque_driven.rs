@@ -14,7 +14,10 @@ fn model_path(name: &str) -> PathBuf {
 
 #[test]
 fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() {
-    let model = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
+    let raw = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
+    let f = TorqueDriven::new(raw, &[("IF1".into(), Bounds::new(3.0, 500.0))], &[], 2.0).unwrap();
+    // The problem's model: friction switched to the smooth minimum.
+    let model = f.model().clone();
     let n = model.ndof();
     let q = model.default_q();
     let u: Vec<f64> = (0..n).map(|i| 0.1 * (i as f64 - 4.0)).collect();
@@ -32,8 +35,6 @@ fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() 
             need.generalized_forces[dof] / act.optimal_force
         })
         .collect();
-    let (f, _) =
-        TorqueDriven::new(model.clone(), &[("IF1".into(), Bounds::new(3.0, 500.0))]).unwrap();
     let mut x = q.clone();
     x.extend(&u);
     let mut ctrl = controls.clone();
@@ -69,7 +70,13 @@ fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() 
         .iter()
         .position(|c| model.spheres[c.sphere].name == "IF1")
         .unwrap();
-    assert!((out[n] - need.contact.pairs[if1].total().y).abs() < 1e-9);
+    let force = need.contact.pairs[if1].total().y;
+    let scale = upright_study::torque_driven::FORCE_SCALE;
+    assert!((out[n] - (force / scale).asinh()).abs() < 1e-9);
+    assert!(
+        ((out[n].sinh() * scale) - force).abs() < 1e-6 * force.abs().max(1.0),
+        "the transformed force maps back to the force"
+    );
     let mut xdot = vec![0.0; 2 * n];
     f.dynamics(&point, &mut xdot);
     assert_eq!(&xdot[..n], &u[..]);
@@ -79,10 +86,21 @@ fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() 
 #[test]
 fn unknown_sphere_names_the_known_ones() {
     let model = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
-    let e = TorqueDriven::new(model, &[("LF1".into(), Bounds::free())]).unwrap_err();
+    let e = TorqueDriven::new(model, &[("LF1".into(), Bounds::free())], &[], 2.0).unwrap_err();
     let msg = e.to_string();
     assert!(
         msg.contains("LF1") && msg.contains("PF1") && msg.contains("IF5"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_actuator_in_effort_weights_names_the_known_ones() {
+    let model = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
+    let e = TorqueDriven::new(model, &[], &[("ankle_angle_l_act".into(), 2.0)], 2.0).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("ankle_angle_l_act") && msg.contains("lumbar_act"),
         "{msg}"
     );
 }

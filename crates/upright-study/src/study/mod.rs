@@ -1,14 +1,33 @@
 //! Study files (TOML): what a person writes to describe a study.
 //!
-//! So far a study names its model and its two end postures, each found by the equilibrium
-//! method with the locked angles listed (issue 4); the optimal-control parts (duration,
-//! mesh, goals, constraints, solver, outputs) come with the sit-to-stand study (issue 5).
-//! Unknown keys are errors naming the key and its line.
+//! A study names its model, the sides of the body, the two end postures (each found by
+//! the equilibrium method with the locked angles listed), and, for a prediction, the
+//! task (duration, what may differ at the end), the mesh, the goals with their weights,
+//! the constraints, model changes (a prosthesis), solver options, outputs and an optional
+//! sweep. Unknown keys are errors naming the key and its line; bad values are errors
+//! naming the key and what is accepted ([`Study::check`]).
 
+mod constraints;
+mod first_guess;
+mod goals;
+mod mesh;
 mod posture;
+mod prosthesis;
+mod solver;
+mod sweep;
+mod task;
 mod value;
 
-pub use posture::{Phase, PostureSpec, Postures};
+pub use constraints::Constraint;
+pub use first_guess::{FirstGuess, ViaPosture};
+pub use goals::Goal;
+pub use mesh::{MeshSpec, Transcription};
+pub use posture::{solve_posture, Phase, PostureSpec, Postures};
+pub use prosthesis::Prosthesis;
+pub use solver::{BackendName, HessianName, SolverSpec};
+use std::collections::BTreeMap;
+pub use sweep::{Sweep, PARAMETERS};
+pub use task::{Duration, Task};
 pub use value::Quantity;
 
 use serde::Deserialize;
@@ -35,14 +54,51 @@ pub enum StudyError {
     },
 }
 
+/// The outputs section.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// Default output folder, relative to the working directory (used when `--out` is
+    /// not given).
+    pub directory: Option<PathBuf>,
+}
+
 /// A study file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Study {
     /// Model file, relative to the study file.
     pub model: PathBuf,
+    /// Sides of the body: label (e.g. `amputated`, `intact`, `affected`) → the suffix of
+    /// that side's coordinate names (e.g. `_l`).
+    #[serde(default)]
+    pub sides: BTreeMap<String, String>,
     /// End postures.
     pub postures: Postures,
+    /// The task (needed for a prediction).
+    pub task: Option<Task>,
+    /// The mesh (needed for a prediction).
+    pub mesh: Option<MeshSpec>,
+    /// Goals (needed for a prediction).
+    #[serde(default)]
+    pub goals: Vec<Goal>,
+    /// Constraints besides the end postures and zero end speeds.
+    #[serde(default)]
+    pub constraints: Vec<Constraint>,
+    /// A passive prosthetic joint's spring-damper.
+    pub prosthesis: Option<Prosthesis>,
+    /// Solver options.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Outputs.
+    #[serde(default)]
+    pub outputs: Outputs,
+    /// The first guess (intermediate postures).
+    #[serde(default)]
+    pub first_guess: FirstGuess,
+    /// Parameter lists for `upright sweep`.
+    #[serde(default)]
+    pub sweep: Sweep,
     /// Where the file was read from (set by [`Study::read`]).
     #[serde(skip)]
     pub source: PathBuf,
@@ -67,6 +123,42 @@ impl Study {
             file: file.to_string(),
             message: e.to_string(),
         })
+    }
+
+    /// The task and mesh of a prediction, after checking every value; the message names
+    /// the file and key.
+    pub fn check_prediction(&self) -> Result<(&Task, &MeshSpec), String> {
+        let file = self.source.display();
+        let task = self.task.as_ref().ok_or_else(|| {
+            format!("{file}: a prediction needs a [task] section (duration = <seconds>)")
+        })?;
+        let mesh = self.mesh.as_ref().ok_or_else(|| {
+            format!("{file}: a prediction needs a [mesh] section (intervals = <n>)")
+        })?;
+        task.duration.range().map_err(|e| format!("{file}: {e}"))?;
+        if mesh.intervals == 0 {
+            return Err(format!("{file}: `mesh.intervals` must be at least 1"));
+        }
+        if !(task.max_acceleration.is_finite() && task.max_acceleration > 0.0) {
+            return Err(format!(
+                "{file}: `task.max_acceleration` = {} must be positive",
+                task.max_acceleration
+            ));
+        }
+        if self.goals.is_empty() {
+            return Err(format!("{file}: a prediction needs at least one [[goals]] entry (type = \"control-effort\" or \"squared-accelerations\")"));
+        }
+        for (i, g) in self.goals.iter().enumerate() {
+            g.check(i).map_err(|e| format!("{file}: {e}"))?;
+        }
+        for (i, c) in self.constraints.iter().enumerate() {
+            c.check(i).map_err(|e| format!("{file}: {e}"))?;
+        }
+        self.sweep.members().map_err(|e| format!("{file}: {e}"))?;
+        self.first_guess
+            .check()
+            .map_err(|e| format!("{file}: {e}"))?;
+        Ok((task, mesh))
     }
 
     /// The model file, resolved against the study file's folder.

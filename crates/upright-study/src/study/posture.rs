@@ -74,3 +74,36 @@ impl PostureSpec {
         ContactSelection::Only(self.contacts.clone())
     }
 }
+
+/// Solves `spec` on `model` by its equilibrium method (free fall by default) and returns
+/// every generalised coordinate in model order, or a message naming what failed.
+pub fn solve_posture(model: &upright_model::Model, spec: &PostureSpec) -> Result<Vec<f64>, String> {
+    let method = spec.method.unwrap_or(Method::FreeFall);
+    let report = upright_sim::equilibrium_model(
+        model.clone(),
+        &spec.locks()?,
+        &spec.contact_selection(),
+        method,
+        &upright_sim::EquilibriumOptions {
+            guess: spec.guesses()?,
+            ..Default::default()
+        },
+        None,
+        &mut |_| {},
+    )
+    .map_err(|e| e.to_string())?;
+    let run = report
+        .runs
+        .first()
+        .ok_or_else(|| "the equilibrium method returned no posture".to_string())?;
+    model
+        .dof_names()
+        .iter()
+        .map(|n| {
+            run.coordinates
+                .get(*n)
+                .copied()
+                .ok_or_else(|| format!("the equilibrium report has no coordinate `{n}`"))
+        })
+        .collect()
+}

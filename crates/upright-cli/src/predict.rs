@@ -1,0 +1,189 @@
+//! `upright predict`: one torque-driven prediction from a study file, with its result
+//! folder (`solution.sto`, `timeseries.csv`, `summary.json`) and a short human summary.
+
+use crate::CliError;
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+use upright_study::output::Summary;
+use upright_study::predict::prepare;
+use upright_study::results::write_results;
+use upright_study::study::Study;
+
+/// Arguments of `upright predict`.
+#[derive(Debug, Args)]
+pub struct PredictArgs {
+    /// The study file (TOML), such as `studies/sts_amputee_left.toml`.
+    pub study: PathBuf,
+    /// Output folder (created; default: the study's `outputs.directory`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Parameters, `name=value` separated by commas (e.g. `prosthesis.stiffness=600`);
+    /// accepted names: see `upright sweep --help`.
+    #[arg(long, default_value = "")]
+    pub set: String,
+    /// Mesh intervals, overriding the study's.
+    #[arg(long)]
+    pub intervals: Option<usize>,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Parses `a=1,b=2` into (name, value) pairs.
+pub fn parse_set(text: &str) -> Result<Vec<(String, f64)>, CliError> {
+    let mut out = Vec::new();
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let Some((k, v)) = item.split_once('=') else {
+            return Err(format!(
+                "--set: `{item}` is not name=value (e.g. prosthesis.stiffness=600)"
+            )
+            .into());
+        };
+        let q = upright_study::study::Quantity::Text(v.trim().to_string());
+        let value = q.si(k.trim()).map_err(|e| format!("--set: {e}"))?;
+        out.push((k.trim().to_string(), value));
+    }
+    Ok(out)
+}
+
+/// Reads a study and applies a mesh override.
+pub fn read_study(path: &Path, intervals: Option<usize>) -> Result<Study, CliError> {
+    let mut study = Study::read(path)?;
+    if let Some(n) = intervals {
+        match study.mesh.as_mut() {
+            Some(m) => m.intervals = n,
+            None => {
+                return Err(format!(
+                    "{}: --intervals needs a [mesh] section in the study",
+                    path.display()
+                )
+                .into())
+            }
+        }
+    }
+    Ok(study)
+}
+
+/// A progress printer: iteration, objective, infeasibility, elapsed time and the limits.
+pub fn progress_printer(
+    label: String,
+    max_iterations: usize,
+    max_seconds: f64,
+    quiet: bool,
+) -> impl FnMut(&upright_ocp::Iteration) -> bool {
+    let start = Instant::now();
+    let mut last = Instant::now();
+    move |it: &upright_ocp::Iteration| {
+        if !quiet && last.elapsed().as_secs_f64() >= 2.0 {
+            eprintln!(
+                "{label}iteration {:>4}/{max_iterations}  objective {:.6e}  infeasibility {:.2e}  {:.0} s of at most {:.0} s",
+                it.iteration,
+                it.objective,
+                it.primal_infeasibility,
+                start.elapsed().as_secs_f64(),
+                max_seconds
+            );
+            last = Instant::now();
+        }
+        true
+    }
+}
+
+/// The peaks table of a summary, as lines.
+pub fn peaks_table(summary: &Summary) -> Vec<String> {
+    let mut lines = vec![format!(
+        "{:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "side", "hip ext", "knee ext", "ankle pf", "GRF", "ankle df", "hip flex"
+    )];
+    lines.push(format!(
+        "{:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "", "N·m", "N·m", "N·m", "BW", "deg", "deg"
+    ));
+    for (side, p) in &summary.peaks {
+        lines.push(format!(
+            "{:<12} {:>9.1} {:>9.1} {:>9.1} {:>9.3} {:>9.1} {:>9.1}",
+            side,
+            p.hip_extension_moment,
+            p.knee_extension_moment,
+            p.ankle_plantarflexion_moment,
+            p.grf_vertical_peak_bw,
+            p.ankle_dorsiflexion_peak_deg,
+            p.hip_flexion_peak_deg
+        ));
+    }
+    lines
+}
+
+/// Runs `upright predict`.
+pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
+    let study = read_study(&args.study, args.intervals)?;
+    let out = args
+        .out
+        .clone()
+        .or_else(|| study.outputs.directory.clone())
+        .ok_or_else(|| {
+            format!(
+                "{}: give --out DIR (the study has no outputs.directory)",
+                args.study.display()
+            )
+        })?;
+    let set = parse_set(&args.set)?;
+    let begin = Instant::now();
+    let prepared = prepare(&study, &set)?;
+    let setup = begin.elapsed().as_secs_f64();
+    if !args.quiet {
+        eprintln!(
+            "{}: {} variables, {} constraints; postures and set-up took {setup:.2} s",
+            args.study.display(),
+            prepared.transcription.num_variables(),
+            prepared.transcription.num_constraints()
+        );
+    }
+    let mut progress = progress_printer(
+        String::new(),
+        prepared.settings.max_iterations,
+        prepared.settings.max_wall_seconds,
+        args.quiet,
+    );
+    let solution = prepared.solve(None, Some(&mut progress))?;
+    let summary = write_results(&out, &prepared, &solution)?;
+    println!(
+        "{}: {} after {} iterations in {:.2} s (solve {:.2} s), objective {:.6}",
+        args.study.display(),
+        solution.status,
+        solution.iterations,
+        begin.elapsed().as_secs_f64(),
+        solution.timings.total_seconds,
+        solution.objective
+    );
+    for (k, v) in &summary.goals {
+        println!("  {k:<24} {v:.6}");
+    }
+    match summary.seat_off_time {
+        Some(t) => println!(
+            "seat-off at {t:.3} s; body weight {:.1} N",
+            summary.body_weight_newtons
+        ),
+        None => println!(
+            "no seat-off found; body weight {:.1} N",
+            summary.body_weight_newtons
+        ),
+    }
+    for l in peaks_table(&summary) {
+        println!("{l}");
+    }
+    if !solution.converged() {
+        println!("NOT CONVERGED: worst constraints:");
+        for v in solution.worst_violations.iter().take(5) {
+            println!("  {} by {:.3e}", v.description, v.amount);
+        }
+    }
+    println!("written: {}", out.display());
+    Ok(if solution.converged() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

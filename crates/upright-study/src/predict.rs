@@ -1,0 +1,231 @@
+//! A study turned into a solvable torque-driven prediction: parameters applied, model
+//! changed, end postures found, problem transcribed, first guess built.
+
+use crate::guess::{place_centroid, planted_interpolation, sphere_centroid};
+use crate::study::{solve_posture, Constraint, Goal, Study};
+use crate::torque_driven::{Task, TorqueDriven};
+use upright_model::{read_file, Model, ReadOptions};
+use upright_ocp::{
+    Bounds, MidpointControls, Ocp, Progress, Solution, SolverSettings, Trajectory, Transcription,
+    TranscriptionSettings,
+};
+
+/// Everything needed to solve one prediction and write its results.
+pub struct Prepared {
+    /// The study with its parameters applied.
+    pub study: Study,
+    /// The parameters applied (name, SI value), in order.
+    pub parameters: Vec<(String, f64)>,
+    /// The model as the problem uses it (prosthesis applied, smooth friction).
+    pub model: Model,
+    /// The task handed to the problem (postures, bounds, weights).
+    pub task: Task,
+    /// The transcribed problem.
+    pub transcription: Transcription<TorqueDriven>,
+    /// The first guess.
+    pub guess: Trajectory,
+    /// Solver settings.
+    pub settings: SolverSettings,
+}
+
+/// Index of coordinate `name` in `model`, or a message listing the coordinates.
+fn dof(model: &Model, name: &str, key: &str) -> Result<usize, String> {
+    model.dof_index(name).ok_or_else(|| {
+        format!(
+            "{key}: model `{}` has no coordinate `{name}`; it has: {}",
+            model.name,
+            model.dof_names().join(", ")
+        )
+    })
+}
+
+/// Applies `parameters` to `study` and builds the problem; every message names the study
+/// file and what is wrong.
+pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, String> {
+    let file = study.source.display().to_string();
+    let mut study = study.clone();
+    for (k, v) in parameters {
+        study
+            .set_parameter(k, *v)
+            .map_err(|e| format!("{file}: {e}"))?;
+    }
+    let (task_spec, mesh) = study.check_prediction()?;
+    let (task_spec, mesh) = (task_spec.clone(), mesh.clone());
+    let model_path = study.model_path();
+    let mut model = read_file(&model_path, ReadOptions::default()).map_err(|e| e.to_string())?;
+    if let Some(p) = &study.prosthesis {
+        p.apply(&mut model).map_err(|e| format!("{file}: {e}"))?;
+    }
+    let q_start = solve_posture(&model, &study.postures.initial)
+        .map_err(|e| format!("{file}: start posture ([postures.initial]): {e}"))?;
+    let mut q_end = solve_posture(&model, &study.postures.end)
+        .map_err(|e| format!("{file}: end posture ([postures.final]): {e}"))?;
+
+    let free_at_end = task_spec
+        .free_at_end
+        .iter()
+        .map(|n| dof(&model, n, &format!("{file}: task.free_at_end")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut sphere_bounds = Vec::new();
+    let mut coordinate_bounds = Vec::new();
+    for (i, c) in study.constraints.iter().enumerate() {
+        match c {
+            Constraint::ContactForce { spheres, min, max } => {
+                for s in spheres {
+                    sphere_bounds.push((s.clone(), Bounds::new(*min, *max)));
+                }
+            }
+            Constraint::CoordinateBounds {
+                coordinate,
+                min,
+                max,
+            } => {
+                let key = format!("{file}: constraints[{i}]");
+                let d = dof(&model, coordinate, &key)?;
+                let range = model.coordinates[model.dofs()[d]].range;
+                let lo = min.as_ref().map(|q| q.si("min")).transpose();
+                let hi = max.as_ref().map(|q| q.si("max")).transpose();
+                let lo = lo.map_err(|e| format!("{key}: {e}"))?.unwrap_or(range[0]);
+                let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(range[1]);
+                coordinate_bounds.push((d, Bounds::new(lo, hi)));
+            }
+        }
+    }
+    let planted_names: Vec<String> = if task_spec.planted.is_empty() {
+        sphere_bounds.iter().map(|(n, _)| n.clone()).collect()
+    } else {
+        task_spec.planted.clone()
+    };
+    let planted = planted_names
+        .iter()
+        .map(|n| {
+            model
+                .spheres
+                .iter()
+                .position(|s| &s.name == n)
+                .ok_or_else(|| {
+                    format!(
+                        "{file}: task.planted: model `{}` has no contact sphere `{n}`",
+                        model.name
+                    )
+                })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    // The standing equilibrium holds anywhere along the floor: when the end position is
+    // free, start the guess with the feet where they are at the start.
+    if !free_at_end.is_empty() && !planted.is_empty() {
+        let c0 = sphere_centroid(&model, &q_start, &planted);
+        let c1 = sphere_centroid(&model, &q_end, &planted);
+        let mut moved = q_end.clone();
+        place_centroid(&model, &mut moved, &planted, [c0[0], c1[1]]);
+        for &i in &free_at_end {
+            q_end[i] = moved[i];
+        }
+    }
+
+    let mut weights = (0.0, 0.0);
+    let mut actuator_weights = Vec::new();
+    let mut exponent = 2.0;
+    for g in &study.goals {
+        match g {
+            Goal::ControlEffort {
+                weight,
+                exponent: p,
+                weights: w,
+            } => {
+                weights.0 += weight;
+                exponent = *p;
+                actuator_weights = w.iter().map(|(k, v)| (k.clone(), *v)).collect();
+            }
+            Goal::SquaredAccelerations { weight } => weights.1 += weight,
+        }
+    }
+    let functions = TorqueDriven::new(model.clone(), &sphere_bounds, &actuator_weights, exponent)
+        .map_err(|e| format!("{file}: {e}"))?;
+    let (dmin, dmax, dguess) = task_spec
+        .duration
+        .range()
+        .map_err(|e| format!("{file}: {e}"))?;
+    let task = Task {
+        duration: (dmin, dmax),
+        q_start: q_start.clone(),
+        q_end: q_end.clone(),
+        free_at_end,
+        coordinate_bounds,
+        max_acceleration: task_spec.max_acceleration,
+        weights,
+    };
+    let spec = functions.spec(&task);
+    let mut ts = TranscriptionSettings::new(mesh.scheme(), mesh.intervals);
+    ts.midpoint_controls = MidpointControls::Free;
+    ts.path_constraints_at_midpoints = true;
+    let model = functions.model().clone();
+    let ocp = Ocp::new(spec, functions.clone()).map_err(|e| format!("{file}: {e}"))?;
+    let transcription = Transcription::new(ocp, ts).map_err(|e| format!("{file}: {e}"))?;
+    // Knots of the first guess: start, via postures, end.
+    let mut knots = vec![(0.0, q_start.clone())];
+    for (i, v) in study.first_guess.via.iter().enumerate() {
+        let mut q = solve_posture(&model, &v.posture())
+            .map_err(|e| format!("{file}: first_guess.via[{i}]: {e}"))?;
+        if !planted.is_empty() {
+            let c0 = sphere_centroid(&model, &q_start, &planted);
+            let cv = sphere_centroid(&model, &q, &planted);
+            place_centroid(&model, &mut q, &planted, [c0[0], cv[1]]);
+        }
+        knots.push((v.at, q));
+    }
+    knots.push((1.0, q_end.clone()));
+    let rows = 2 * mesh.intervals + 1;
+    let mut fractions = Vec::with_capacity(rows);
+    let mut qs = Vec::with_capacity(rows);
+    for r in 0..rows {
+        let f = r as f64 / (rows - 1) as f64;
+        let k = knots
+            .iter()
+            .rposition(|(a, _)| *a <= f)
+            .unwrap_or(0)
+            .min(knots.len() - 2);
+        let (fa, qa) = &knots[k];
+        let (fb, qb) = &knots[k + 1];
+        let s = ((f - fa) / (fb - fa)).clamp(0.0, 1.0);
+        qs.extend(planted_interpolation(&model, qa, qb, &planted, &[s]));
+        fractions.push(f);
+    }
+    let times: Vec<f64> = fractions.iter().map(|f| f * dguess).collect();
+    let guess = functions.guess(&times, &qs);
+    let settings = study.solver.settings();
+    Ok(Prepared {
+        parameters: parameters.to_vec(),
+        study,
+        model,
+        task,
+        transcription,
+        guess,
+        settings,
+    })
+}
+
+impl Prepared {
+    /// Solves from the first guess, or from `warm` (a solution of a neighbouring problem:
+    /// primal and dual start when its sizes match, else its trajectory as the guess).
+    pub fn solve(
+        &self,
+        warm: Option<&Solution>,
+        progress: Option<Progress<'_>>,
+    ) -> Result<Solution, String> {
+        let t = &self.transcription;
+        let start = match warm {
+            Some(s) if s.warm_start().x.len() == t.num_variables() => s.warm_start().clone(),
+            Some(s) => upright_ocp::NlpStart {
+                x: t.initial_point(s.reached()).map_err(|e| e.to_string())?,
+                multipliers: None,
+            },
+            None => upright_ocp::NlpStart {
+                x: t.initial_point(&self.guess).map_err(|e| e.to_string())?,
+                multipliers: None,
+            },
+        };
+        t.solve_from(&start, &self.settings, progress, 0.0)
+            .map_err(|e| e.to_string())
+    }
+}
