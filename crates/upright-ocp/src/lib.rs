@@ -20,6 +20,7 @@ mod bounds;
 mod error;
 mod functions;
 mod grid;
+mod hessian_plan;
 mod local;
 mod nlp;
 mod nlp_impl;

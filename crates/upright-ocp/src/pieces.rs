@@ -78,11 +78,37 @@ impl Dims {
     }
 }
 
+/// Which of a point's output groups are evaluated (the others are left zero).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Parts {
+    pub dynamics: bool,
+    pub path: bool,
+    pub integrands: bool,
+}
+
+impl Parts {
+    /// Every group.
+    pub const ALL: Parts = Parts {
+        dynamics: true,
+        path: true,
+        integrands: true,
+    };
+    /// One group: 0 dynamics, 1 path constraints, 2 integrands.
+    pub fn only(group: usize) -> Parts {
+        Parts {
+            dynamics: group == 0,
+            path: group == 1,
+            integrands: group == 2,
+        }
+    }
+}
+
 /// The outputs `(f, c, L)` at one grid point.
 pub(crate) struct PointFn<'a, F> {
     pub functions: &'a F,
     pub dims: Dims,
     pub tau: f64,
+    pub parts: Parts,
 }
 
 impl<F: OcpFunctions> PointFn<'_, F> {
@@ -110,11 +136,13 @@ impl<F: OcpFunctions> LocalVectorFn for PointFn<'_, F> {
         };
         let (f, rest) = out.split_at_mut(d.nx);
         let (c, l) = rest.split_at_mut(d.nc);
-        self.functions.dynamics(&point, f);
-        if d.nc > 0 {
+        if self.parts.dynamics {
+            self.functions.dynamics(&point, f);
+        }
+        if d.nc > 0 && self.parts.path {
             self.functions.path_constraints(&point, c);
         }
-        if d.nl > 0 {
+        if d.nl > 0 && self.parts.integrands {
             self.functions.integrands(&point, l);
         }
     }

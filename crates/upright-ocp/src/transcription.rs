@@ -3,9 +3,10 @@
 use crate::error::OcpError;
 use crate::functions::OcpFunctions;
 use crate::grid::{DefectPart, Grid};
+use crate::hessian_plan::{mark_pattern, HessianPlan};
 use crate::local::{hessian, jacobian, LocalVectorFn};
 use crate::ocp::Ocp;
-use crate::pieces::{Dims, EndFn, EndLagrangian, PointFn, PointLagrangian};
+use crate::pieces::{Dims, EndFn, EndLagrangian, Parts, PointFn, PointLagrangian};
 use crate::problem::MidpointRule;
 use crate::settings::{
     MidpointControls, Parallelism, Scheme, TranscriptionSettings, PARALLEL_CHUNK,
@@ -15,7 +16,7 @@ use crate::sparsity::{Pattern, PatternBuilder, Sink, ValueWriter};
 use crate::trajectory::Trajectory;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 
 /// What one constraint row of the NLP is.
@@ -92,6 +93,9 @@ pub struct Transcription<F> {
     pub(crate) setup_seconds: f64,
     /// Whether points are evaluated in parallel now (see [`Parallelism`]).
     parallel_now: AtomicBool,
+    /// Block plans of the point Hessian, one per output group (dynamics, path
+    /// constraints, integrands), made at the first Hessian evaluation.
+    plans: OnceLock<[HessianPlan; 3]>,
 }
 
 impl<F: OcpFunctions> Transcription<F> {
@@ -173,6 +177,7 @@ impl<F: OcpFunctions> Transcription<F> {
             timer: EvalTimer::default(),
             setup_seconds: 0.0,
             parallel_now: AtomicBool::new(false),
+            plans: OnceLock::new(),
         };
         t.parallel_now.store(
             t.settings.parallel == Parallelism::Always,
@@ -331,7 +336,73 @@ impl<F: OcpFunctions> Transcription<F> {
             functions: self.ocp.functions(),
             dims: self.dims,
             tau: self.grid.tau[k],
+            parts: Parts::ALL,
         }
+    }
+
+    /// Dual-number evaluations per point for one Hessian (dynamics, path constraints,
+    /// integrands), once the first Hessian has been evaluated.
+    pub fn hessian_evaluations_per_point(&self) -> Option<[usize; 3]> {
+        self.plans
+            .get()
+            .map(|p| [p[0].evaluations(), p[1].evaluations(), p[2].evaluations()])
+    }
+
+    /// The output range of group `g` (0 dynamics, 1 path constraints, 2 integrands).
+    fn group_range(&self, g: usize) -> std::ops::Range<usize> {
+        let d = self.dims;
+        match g {
+            0 => 0..d.nx,
+            1 => d.nx..d.nx + d.nc,
+            _ => d.nx + d.nc..d.no_point(),
+        }
+    }
+
+    /// Block plans of the point Hessian per output group, from the union of dense
+    /// Hessians (every output of the group weighted 1) at the first, middle and last
+    /// points of `x` and at perturbed copies of them.
+    fn make_plans(&self, x: &[f64]) -> [HessianPlan; 3] {
+        let (nz, no) = (self.dims.nz_point(), self.dims.no_point());
+        let npts = self.grid.len();
+        let mut probes = Vec::new();
+        for k in [0, npts / 2, npts.saturating_sub(1)] {
+            let mut z = vec![0.0; nz];
+            self.gather_point(x, k, &mut z);
+            let mut seed = 0x9e37_79b9_7f4a_7c15_u64 ^ k as u64;
+            let mut r = || {
+                seed = seed
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            };
+            let moved: Vec<f64> = z
+                .iter()
+                .map(|&v| v * (1.0 + 0.1 * r()) + 0.05 * r())
+                .collect();
+            probes.push((k, z));
+            probes.push((k, moved));
+        }
+        std::array::from_fn(|g| {
+            let mut w = vec![0.0; no];
+            for i in self.group_range(g) {
+                w[i] = 1.0;
+            }
+            let mut pattern = vec![false; nz * nz];
+            let mut h = vec![0.0; nz * nz];
+            for (k, z) in &probes {
+                let mut point = self.point_fn(*k);
+                point.parts = Parts::only(g);
+                let lag = PointLagrangian {
+                    point,
+                    alpha: &w,
+                    beta: &w,
+                };
+                h.iter_mut().for_each(|v| *v = 0.0);
+                hessian(&lag, z, &mut h);
+                mark_pattern(&h, &mut pattern);
+            }
+            HessianPlan::from_pattern(nz, &pattern)
+        })
     }
 
     fn end_fn(&self) -> EndFn<'_, F> {
@@ -687,18 +758,32 @@ impl<F: OcpFunctions> Transcription<F> {
         }
         // Every point's local Hessian (zero where its weights vanish or for the structure).
         let mut hs = vec![0.0; npts * nz * nz];
+        let plans = match eval {
+            Some((x, _, _)) if nz > 0 => Some(self.plans.get_or_init(|| self.make_plans(x))),
+            _ => None,
+        };
         let local = |k: usize, h: &mut [f64]| {
             let (al, be) = (&alpha[k * no..(k + 1) * no], &beta[k * no..(k + 1) * no]);
-            if let Some((x, _, _)) = eval {
-                if al.iter().chain(be).any(|&w| w != 0.0) {
-                    let mut z = vec![0.0; nz];
-                    self.gather_point(x, k, &mut z);
+            if let (Some((x, _, _)), Some(plans)) = (eval, plans) {
+                let mut z = vec![0.0; nz];
+                self.gather_point(x, k, &mut z);
+                for (g, plan) in plans.iter().enumerate() {
+                    let range = self.group_range(g);
+                    if al[range.clone()]
+                        .iter()
+                        .chain(&be[range])
+                        .all(|&w| w == 0.0)
+                    {
+                        continue;
+                    }
+                    let mut point = self.point_fn(k);
+                    point.parts = Parts::only(g);
                     let lag = PointLagrangian {
-                        point: self.point_fn(k),
+                        point,
                         alpha: al,
                         beta: be,
                     };
-                    hessian(&lag, &z, h);
+                    plan.add_hessian(&lag, &z, h);
                 }
             }
         };

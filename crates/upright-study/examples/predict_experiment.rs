@@ -53,6 +53,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{} after {} iterations, objective {:.4}, {:.2} s (derivatives {:.2} s, solver {:.2} s), {} variables",
         s.status, s.iterations, s.objective, start.elapsed().as_secs_f64(), s.timings.evaluation_seconds, s.timings.solver_seconds, s.nlp_variables
     );
+    println!(
+        "Hessian evaluations per point (dynamics, path, integrands): {:?}",
+        p.transcription.hessian_evaluations_per_point()
+    );
     for v in s.worst_violations.iter().take(3) {
         println!("  worst: {} by {:.3e}", v.description, v.amount);
     }
