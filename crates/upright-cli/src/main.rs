@@ -8,6 +8,7 @@ mod model;
 mod predict;
 mod print;
 mod process;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,6 +38,8 @@ enum Command {
     Ioc(ioc::IocArgs),
     /// Predict a motion from a study file: solution.sto, timeseries.csv, summary.json.
     Predict(predict::PredictArgs),
+    /// Run every member of a study's parameter list (a sweep), resumable.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Any error a subcommand reports.
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Command::Ioc(a) => ioc::run(&a),
         Command::Process(a) => process::run(&a),
         Command::Predict(a) => predict::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
     };
     match result {
         Ok(code) => code,

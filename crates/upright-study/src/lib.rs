@@ -8,4 +8,6 @@ pub mod predict;
 pub mod process;
 pub mod results;
 pub mod study;
+pub mod sweep_run;
+pub mod sweep_table;
 pub mod torque_driven;

@@ -96,6 +96,12 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
     } else {
         task_spec.planted.clone()
     };
+    let where_ = if task_spec.planted.is_empty() {
+        "constraints (contact-force spheres)"
+    } else {
+        "task.planted"
+    };
+    let known: Vec<&str> = model.spheres.iter().map(|s| s.name.as_str()).collect();
     let planted = planted_names
         .iter()
         .map(|n| {
@@ -105,8 +111,9 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
                 .position(|s| &s.name == n)
                 .ok_or_else(|| {
                     format!(
-                        "{file}: task.planted: model `{}` has no contact sphere `{n}`",
-                        model.name
+                        "{file}: {where_}: model `{}` has no contact sphere `{n}`; it has: {}",
+                        model.name,
+                        known.join(", ")
                     )
                 })
         })

@@ -1,0 +1,248 @@
+//! `upright predict` and `upright sweep` end to end on coarse meshes.
+
+mod common;
+
+use common::{repo, upright};
+use std::path::{Path, PathBuf};
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("upright-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The nominal study with its model path made absolute and `edit` applied, in `dir`.
+fn study_copy(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let text = std::fs::read_to_string(repo("studies/sts_amputee_left.toml")).unwrap();
+    let text = text.replace(
+        "model = \"../models/sts_amputee_left.osim\"",
+        &format!("model = {:?}", repo("models/sts_amputee_left.osim")),
+    );
+    let p = dir.join("study.toml");
+    std::fs::write(&p, edit(text)).unwrap();
+    p
+}
+
+#[test]
+fn predict_writes_the_three_files_and_a_human_summary() {
+    let out = temp("predict");
+    let o = upright(&[
+        "predict",
+        &repo("studies/sts_amputee_left.toml"),
+        "--intervals",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        stdout.contains("optimal after")
+            && stdout.contains("knee ext")
+            && stdout.contains("intact"),
+        "{stdout}"
+    );
+    let s = json(&out.join("summary.json"));
+    for key in [
+        "status",
+        "converged",
+        "iterations",
+        "objective",
+        "goals",
+        "solve_seconds",
+        "nlp",
+        "body_weight_newtons",
+        "seat_off_time",
+        "peaks",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}: {s}");
+    }
+    assert_eq!(s["converged"], true);
+    assert!(
+        s["nlp"]["variables"].as_u64().unwrap() > 0
+            && s["nlp"]["constraints"].as_u64().unwrap() > 0
+    );
+    assert!(s["goals"]["control_effort"].as_f64().unwrap() > 0.0);
+    for side in ["amputated", "intact"] {
+        for key in [
+            "hip_extension_moment",
+            "knee_extension_moment",
+            "ankle_plantarflexion_moment",
+            "grf_vertical_peak_bw",
+            "ankle_dorsiflexion_peak_deg",
+            "hip_flexion_peak_deg",
+        ] {
+            let v = s["peaks"][side][key].as_f64();
+            assert!(
+                v.is_some_and(f64::is_finite),
+                "peaks.{side}.{key} = {:?}",
+                s["peaks"][side][key]
+            );
+        }
+        assert!(s["peaks"][side]["knee_extension_moment"].as_f64().unwrap() > 0.0);
+    }
+    let sto = std::fs::read_to_string(out.join("solution.sto")).unwrap();
+    assert!(
+        sto.contains("num_states=20") && sto.contains("/jointset/knee_r/knee_angle_r/value"),
+        "{}",
+        &sto[..400.min(sto.len())]
+    );
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for col in [
+        "time",
+        "knee_angle_r_deg",
+        "knee_angle_r_moment_Nm",
+        "grf_intact_bw",
+        "grf_amputated_bw",
+        "seat_bw",
+        "com_y_m",
+        "com_vy_mps",
+    ] {
+        assert!(
+            header.split(',').any(|h| h == col),
+            "timeseries.csv lacks {col}: {header}"
+        );
+    }
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn a_failed_solve_still_writes_what_it_has_and_names_the_worst_constraints() {
+    let dir = temp("failed");
+    let study = study_copy(&dir, |t| {
+        t.replace("tolerance = 1e-4", "tolerance = 1e-4\nmax_iterations = 3")
+    });
+    let out = dir.join("out");
+    let o = upright(&[
+        "predict",
+        study.to_str().unwrap(),
+        "--intervals",
+        "6",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("NOT CONVERGED") && stdout.contains("residual"),
+        "{stdout}"
+    );
+    let s = json(&out.join("summary.json"));
+    assert_eq!(s["converged"], false);
+    assert!(
+        s["iterations"].as_u64().unwrap() <= 3,
+        "{}",
+        s["iterations"]
+    );
+    assert!(!s["worst_violations"].as_array().unwrap().is_empty());
+    assert!(out.join("solution.sto").exists() && out.join("timeseries.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_study_files_name_the_key_the_line_and_what_is_accepted() {
+    let dir = temp("bad");
+    let out = dir.join("out");
+    let cases: [(&str, &str, &[&str]); 4] = [
+        ("intervals = 50", "intervls = 50", &["intervls", "line"]),
+        (
+            "spheres = [\"IF1\", \"IF5\", \"PF1\", \"PF5\"]",
+            "spheres = [\"IF1\", \"XX9\"]",
+            &["XX9", "PF1"],
+        ),
+        ("weight = 1e-3", "weight = -1e-3", &["weight", ">= 0"]),
+        (
+            "stiffness = 400.0",
+            "stiffness = \"stiff\"",
+            &["stiffness", "line"],
+        ),
+    ];
+    for (from, to, want) in cases {
+        let study = study_copy(&dir, |t| t.replace(from, to));
+        let o = upright(&[
+            "predict",
+            study.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        for w in want {
+            assert!(err.contains(w), "{to}: expected `{w}` in: {err}");
+        }
+        assert!(err.contains("study.toml"), "names the file: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_sweep_restarted_after_losing_a_member_skips_the_finished_one() {
+    let out = temp("sweep");
+    let args = |o: &Path| {
+        vec![
+            "sweep".to_string(),
+            repo("studies/sts_stiffness_sweep.toml"),
+            "--intervals".into(),
+            "10".into(),
+            "--set".into(),
+            "prosthesis.stiffness=400,600".into(),
+            "--jobs".into(),
+            "2".into(),
+            "--out".into(),
+            o.to_string_lossy().into_owned(),
+        ]
+    };
+    let a = args(&out);
+    let o = upright(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(
+        md.contains("Peak knee extension moment") && md.contains("%)"),
+        "{md}"
+    );
+    // Kill half the sweep: one member's folder goes; the restart redoes only that one.
+    let first = json(&out.join("prosthesis.stiffness=400/summary.json"));
+    std::fs::remove_dir_all(out.join("prosthesis.stiffness=600")).unwrap();
+    let o = upright(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("prosthesis.stiffness=400: finished by an earlier run, skipped"),
+        "{err}"
+    );
+    assert!(
+        err.contains("prosthesis.stiffness=600: started, warm from prosthesis.stiffness=400"),
+        "{err}"
+    );
+    assert_eq!(
+        json(&out.join("prosthesis.stiffness=400/summary.json")),
+        first,
+        "the finished member is untouched"
+    );
+    let second = json(&out.join("prosthesis.stiffness=600/summary.json"));
+    assert_eq!(second["parameters"]["prosthesis.stiffness"], 600.0);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(
+        lines[0].starts_with("prosthesis.stiffness,status")
+            && lines[0].contains("amputated.grf_vertical_peak_bw.change_pct"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[2].starts_with("600,optimal"), "{}", lines[2]);
+    std::fs::remove_dir_all(&out).ok();
+}

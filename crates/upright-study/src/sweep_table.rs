@@ -1,0 +1,196 @@
+//! The tables of a sweep: `sweep.csv` (one row per member) and `sweep.md` (the seed's
+//! table 3.4 layout: peaks per side, members as columns, with the percentage change
+//! against the first member; and its figure 3.11 as a table of peak vertical ground
+//! reaction force per side).
+
+use crate::output::SidePeaks;
+use crate::sweep_run::MemberResult;
+use std::fmt::Write;
+
+/// The peak figures, with their labels and units.
+pub const PEAKS: [(&str, &str, &str); 6] = [
+    ("hip_extension_moment", "Peak hip extension moment", "N·m"),
+    ("knee_extension_moment", "Peak knee extension moment", "N·m"),
+    (
+        "ankle_plantarflexion_moment",
+        "Peak ankle plantarflexion moment",
+        "N·m",
+    ),
+    (
+        "grf_vertical_peak_bw",
+        "Peak vertical ground reaction force",
+        "BW",
+    ),
+    (
+        "ankle_dorsiflexion_peak_deg",
+        "Peak ankle dorsiflexion",
+        "deg",
+    ),
+    ("hip_flexion_peak_deg", "Peak hip flexion", "deg"),
+];
+
+/// The value of peak `key` in `p`.
+pub fn peak(p: &SidePeaks, key: &str) -> f64 {
+    match key {
+        "hip_extension_moment" => p.hip_extension_moment,
+        "knee_extension_moment" => p.knee_extension_moment,
+        "ankle_plantarflexion_moment" => p.ankle_plantarflexion_moment,
+        "grf_vertical_peak_bw" => p.grf_vertical_peak_bw,
+        "ankle_dorsiflexion_peak_deg" => p.ankle_dorsiflexion_peak_deg,
+        "hip_flexion_peak_deg" => p.hip_flexion_peak_deg,
+        _ => f64::NAN,
+    }
+}
+
+/// Percentage change of `v` against `base`.
+pub fn change_pct(v: f64, base: f64) -> f64 {
+    100.0 * (v - base) / base.abs()
+}
+
+fn sides(results: &[MemberResult]) -> Vec<String> {
+    results
+        .first()
+        .map(|r| r.summary.peaks.keys().cloned().collect())
+        .unwrap_or_default()
+}
+
+fn member_label(r: &MemberResult) -> String {
+    r.member
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `sweep.csv`: parameters, outcome, and every peak per side with its change against the
+/// first member.
+pub fn sweep_csv(results: &[MemberResult]) -> String {
+    let mut out = String::new();
+    let names: Vec<String> = results
+        .first()
+        .map(|r| r.member.iter().map(|(k, _)| k.clone()).collect())
+        .unwrap_or_default();
+    let sides = sides(results);
+    let mut header: Vec<String> = names.clone();
+    header.extend(
+        [
+            "status",
+            "converged",
+            "iterations",
+            "objective",
+            "solve_seconds",
+            "seat_off_time",
+        ]
+        .map(String::from),
+    );
+    for s in &sides {
+        for (k, _, _) in PEAKS {
+            header.push(format!("{s}.{k}"));
+            header.push(format!("{s}.{k}.change_pct"));
+        }
+    }
+    let _ = writeln!(out, "{}", header.join(","));
+    let base = results.first();
+    for r in results {
+        let mut row: Vec<String> = r.member.iter().map(|(_, v)| format!("{v}")).collect();
+        let s = &r.summary;
+        row.push(s.status.clone());
+        row.push(s.converged.to_string());
+        row.push(s.iterations.to_string());
+        row.push(format!("{}", s.objective));
+        row.push(format!("{}", s.solve_seconds));
+        row.push(s.seat_off_time.map_or(String::new(), |t| format!("{t}")));
+        for side in &sides {
+            for (k, _, _) in PEAKS {
+                let v = s.peaks.get(side).map_or(f64::NAN, |p| peak(p, k));
+                let b = base
+                    .and_then(|b| b.summary.peaks.get(side))
+                    .map_or(f64::NAN, |p| peak(p, k));
+                row.push(format!("{v}"));
+                row.push(format!("{:.3}", change_pct(v, b)));
+            }
+        }
+        let _ = writeln!(out, "{}", row.join(","));
+    }
+    out
+}
+
+/// `sweep.md`: the peaks table (members as columns, change against the first member in
+/// brackets), the peak vertical force per side, and each member's outcome.
+pub fn sweep_md(title: &str, results: &[MemberResult]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "# {title}\n");
+    let sides = sides(results);
+    let cols: Vec<String> = results.iter().map(member_label).collect();
+    let _ = writeln!(
+        out,
+        "Peaks per side; in brackets the change against `{}`.\n",
+        cols.first().cloned().unwrap_or_default()
+    );
+    let _ = writeln!(out, "| quantity | side | {} |", cols.join(" | "));
+    let _ = writeln!(out, "|---|---|{}", "---|".repeat(cols.len()));
+    for (k, label, unit) in PEAKS {
+        for side in &sides {
+            let base = results
+                .first()
+                .and_then(|b| b.summary.peaks.get(side))
+                .map_or(f64::NAN, |p| peak(p, k));
+            let cells: Vec<String> = results
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    let v = r.summary.peaks.get(side).map_or(f64::NAN, |p| peak(p, k));
+                    if i == 0 {
+                        format!("{v:.3}")
+                    } else {
+                        format!("{v:.3} ({:+.1} %)", change_pct(v, base))
+                    }
+                })
+                .collect();
+            let _ = writeln!(out, "| {label} ({unit}) | {side} | {} |", cells.join(" | "));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\n## Peak vertical ground reaction force per side (BW)\n"
+    );
+    let _ = writeln!(out, "| member | {} |", sides.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(sides.len()));
+    for r in results {
+        let cells: Vec<String> = sides
+            .iter()
+            .map(|s| {
+                r.summary
+                    .peaks
+                    .get(s)
+                    .map_or("—".into(), |p| format!("{:.3}", p.grf_vertical_peak_bw))
+            })
+            .collect();
+        let _ = writeln!(out, "| {} | {} |", member_label(r), cells.join(" | "));
+    }
+    let _ = writeln!(out, "\n## Solves\n");
+    let _ = writeln!(
+        out,
+        "| member | status | iterations | objective | solve (s) | seat-off (s) |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    for r in results {
+        let s = &r.summary;
+        let _ = writeln!(
+            out,
+            "| {} | {}{} | {} | {:.6} | {:.2} | {} |",
+            member_label(r),
+            s.status,
+            if s.converged {
+                ""
+            } else {
+                " **(not converged)**"
+            },
+            s.iterations,
+            s.objective,
+            s.solve_seconds,
+            s.seat_off_time.map_or("—".into(), |t| format!("{t:.3}"))
+        );
+    }
+    out
+}
