@@ -51,6 +51,9 @@ fn evaluation_seconds(n: usize, reps: usize, parallel: bool) -> Result<f64, OcpE
 pub enum Suite {
     /// The optimal-control core: eq. 5.4 at N = 50..1600 and the cart-pole at N = 100, 400.
     Ocp,
+    /// The nominal amputee sit-to-stand (50 intervals) from its first guess, and the
+    /// four-member stiffness sweep.
+    Sts,
 }
 
 /// Arguments of `upright bench`.
@@ -68,6 +71,12 @@ pub struct BenchArgs {
     /// Evaluate grid points on one thread.
     #[arg(long)]
     pub serial: bool,
+    /// `sts`: mesh intervals (default: the studies' own, 50).
+    #[arg(long)]
+    pub intervals: Option<usize>,
+    /// `sts`: skip the sweep.
+    #[arg(long)]
+    pub no_sweep: bool,
 }
 
 struct Row {
@@ -123,7 +132,15 @@ fn measure(problem: Example, n: u32, args: &BenchArgs) -> Result<Row, OcpError> 
 }
 
 /// Runs `upright bench`.
-pub fn run(args: &BenchArgs) -> Result<ExitCode, OcpError> {
+pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
+    match args.suite {
+        Suite::Ocp => Ok(run_ocp(args)?),
+        Suite::Sts => crate::bench_sts::run(args),
+    }
+}
+
+/// The optimal-control core's suite.
+fn run_ocp(args: &BenchArgs) -> Result<ExitCode, OcpError> {
     let cases = [
         (Example::IocLower, 50),
         (Example::IocLower, 100),

@@ -1,6 +1,7 @@
 //! `upright`: predict human movement by optimal control.
 
 mod bench;
+mod bench_sts;
 mod equilibrium;
 mod example;
 mod ioc;
@@ -49,7 +50,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Example(a) => example::run(&a).map_err(CliError::from),
-        Command::Bench(a) => bench::run(&a).map_err(CliError::from),
+        Command::Bench(a) => bench::run(&a),
         Command::Model(a) => model::run(&a),
         Command::Equilibrium(a) => equilibrium::run(&a),
         Command::Ioc(a) => ioc::run(&a),

@@ -42,6 +42,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut c, mut jv) = (vec![0.0; m], vec![0.0; t.jacobian_structure().0.len()]);
     let mut hv = vec![0.0; t.hessian_structure().0.len()];
     let lambda = vec![0.5; m];
+    // The first Hessian makes the block plan (dense Hessians at probe points): not timed.
+    t.hessian_values(&x, 1.0, &lambda, &mut hv);
     let pts = t.num_points() as f64;
     let reps = 3;
     let mut time = |label: &str, f: &mut dyn FnMut(&mut [f64])| {
@@ -67,5 +69,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     time("hessian", &mut |x| {
         t.hessian_values(x, 1.0, &lambda, &mut hv);
     });
+    println!(
+        "Hessian passes per point (dynamics, path constraints, integrands): {:?}",
+        t.hessian_evaluations_per_point()
+    );
     Ok(())
 }

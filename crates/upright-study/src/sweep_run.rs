@@ -21,14 +21,20 @@ use upright_ocp::{NlpStart, Solution, Trajectory};
 /// One member: its parameter values (name, SI value).
 pub type Member = Vec<(String, f64)>;
 
-/// The folder name of a member, e.g. `prosthesis.stiffness=400`.
+/// A parameter value as shown in names and tables: SI, rounded to 1e-6.
+pub fn short_value(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
+}
+
+/// The folder name of a member, e.g. `prosthesis.stiffness=400` (values in SI units,
+/// rounded to 1e-6: `bounds.ankle_angle_l.max=0.261799` for 15 deg).
 pub fn member_dir(member: &Member) -> String {
     if member.is_empty() {
         return "nominal".into();
     }
     member
         .iter()
-        .map(|(k, v)| format!("{k}={v}"))
+        .map(|(k, v)| format!("{k}={}", short_value(*v)))
         .collect::<Vec<_>>()
         .join("_")
 }

@@ -57,7 +57,7 @@ fn sides(results: &[MemberResult]) -> Vec<String> {
 fn member_label(r: &MemberResult) -> String {
     r.member
         .iter()
-        .map(|(k, v)| format!("{k} = {v}"))
+        .map(|(k, v)| format!("{k} = {}", crate::sweep_run::short_value(*v)))
         .collect::<Vec<_>>()
         .join(", ")
 }
