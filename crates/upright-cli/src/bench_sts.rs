@@ -21,7 +21,9 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
         study.solver.tolerance,
         args.repeats
     );
-    println!("| run | status | iterations | objective | total s | set-up s | derivatives s | solver s |");
+    println!(
+        "| run | status | iterations | objective | total s | set-up s | derivatives s | solver s |"
+    );
     println!("|---:|---|---:|---:|---:|---:|---:|---:|");
     let mut totals = Vec::new();
     for r in 0..args.repeats {
@@ -44,7 +46,10 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
         totals.push(total);
     }
     totals.sort_by(f64::total_cmp);
-    println!("median total {:.2} s (target: under 5 s)", totals[totals.len() / 2]);
+    println!(
+        "median total {:.2} s (target: under 5 s)",
+        totals[totals.len() / 2]
+    );
     if args.no_sweep {
         return Ok(ExitCode::SUCCESS);
     }
@@ -62,7 +67,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
     let secs = begin.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&dir);
     println!();
-    println!("{}: {} members, {jobs} at a time, from scratch", sweep_path.display(), results.len());
+    println!(
+        "{}: {} members, {jobs} at a time, from scratch",
+        sweep_path.display(),
+        results.len()
+    );
     println!("| member | status | iterations | solve s |");
     println!("|---|---|---:|---:|");
     for r in &results {

@@ -212,6 +212,9 @@ pub struct SolverSettings {
     pub least_squares_multipliers: bool,
     /// Violation above which a stop without convergence counts as "infeasible (suspected)".
     pub infeasibility_threshold: f64,
+    /// Adaptive barrier-parameter update (IPOPT's `mu_strategy adaptive`) instead of the
+    /// monotone one (both backends' default).
+    pub adaptive_barrier: bool,
 }
 
 impl Default for SolverSettings {
@@ -226,6 +229,7 @@ impl Default for SolverSettings {
             hessian: HessianMode::Exact,
             infeasibility_threshold: 1e-4,
             least_squares_multipliers: false,
+            adaptive_barrier: false,
         }
     }
 }

@@ -28,6 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if std::env::var("BACKEND").as_deref() == Ok("ipopt") {
         p.settings.backend = upright_ocp::Backend::Ipopt;
     }
+    p.settings.adaptive_barrier = std::env::var("ADAPTIVE").is_ok();
     p.settings.print_level = std::env::var("PRINT")
         .ok()
         .and_then(|s| s.parse().ok())

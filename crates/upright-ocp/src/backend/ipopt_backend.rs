@@ -643,6 +643,9 @@ pub(super) fn solve(
     if !exact {
         problem.set(c"hessian_approximation", OptValue::Str(c"limited-memory"))?;
     }
+    if settings.adaptive_barrier {
+        problem.set(c"mu_strategy", OptValue::Str(c"adaptive"))?;
+    }
     if !settings.least_squares_multipliers {
         // Zero constraint multipliers at the start, as the ripopt backend does by default.
         problem.set(c"constr_mult_init_max", OptValue::Num(0.0))?;

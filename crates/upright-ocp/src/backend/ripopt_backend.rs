@@ -148,6 +148,7 @@ pub(super) fn solve(
         hessian_approximation_lbfgs: settings.hessian == HessianMode::LimitedMemory,
         warm_start: start.multipliers.is_some(),
         least_squares_mult_init: settings.least_squares_multipliers,
+        mu_strategy_adaptive: settings.adaptive_barrier,
         ..Default::default()
     };
     let adapter = Adapter { nlp, start };

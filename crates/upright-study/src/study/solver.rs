@@ -44,6 +44,9 @@ pub struct SolverSpec {
     /// Hessian (default exact).
     #[serde(default = "default_hessian")]
     pub hessian: HessianName,
+    /// Adaptive barrier update instead of the monotone one (default false).
+    #[serde(default)]
+    pub adaptive_barrier: bool,
 }
 
 impl Default for SolverSpec {
@@ -55,6 +58,7 @@ impl Default for SolverSpec {
             max_iterations: default_iterations(),
             max_seconds: default_seconds(),
             hessian: default_hessian(),
+            adaptive_barrier: false,
         }
     }
 }
@@ -91,7 +95,32 @@ impl SolverSpec {
                 HessianName::Exact => upright_ocp::HessianMode::Exact,
                 HessianName::LimitedMemory => upright_ocp::HessianMode::LimitedMemory,
             },
+            adaptive_barrier: self.adaptive_barrier,
             ..Default::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_carry_every_field() {
+        let s: SolverSpec = toml::from_str(
+            "backend = \"ipopt\"\ntolerance = 1e-6\nmax_iterations = 7\nhessian = \"limited-memory\"\nadaptive_barrier = true",
+        )
+        .unwrap();
+        let o = s.settings();
+        assert_eq!(o.backend, upright_ocp::Backend::Ipopt);
+        assert_eq!(o.tolerance, 1e-6);
+        assert_eq!(o.constraint_tolerance, 1e-4);
+        assert_eq!(o.max_iterations, 7);
+        assert_eq!(o.hessian, upright_ocp::HessianMode::LimitedMemory);
+        assert!(o.adaptive_barrier);
+        let e = toml::from_str::<SolverSpec>("tolerence = 1e-6")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("tolerence"), "{e}");
     }
 }
