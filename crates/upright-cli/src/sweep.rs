@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 use upright_study::study::{Quantity, PARAMETERS};
-use upright_study::sweep_run::{member_dir, run_sweep, Member, SweepEvent};
+use upright_study::sweep_run::{member_dir, polish_sweep, run_sweep, Member, SweepEvent};
 use upright_study::sweep_table::{sweep_csv, sweep_md};
 
 /// Arguments of `upright sweep`.
@@ -28,6 +28,10 @@ pub struct SweepArgs {
     /// Members solved at once (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// After the sweep, solve every member again from its two nearest members' solutions
+    /// and keep any lower objective (for studies with several local optima).
+    #[arg(long)]
+    pub polish: bool,
     /// Mesh intervals, overriding the study's.
     #[arg(long)]
     pub intervals: Option<usize>,
@@ -112,6 +116,18 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
                 "[{t:7.1} s] {}: iteration {iteration}, objective {objective:.6e}, infeasibility {infeasibility:.2e}",
                 names[*index]
             ),
+            SweepEvent::Polished {
+                index,
+                from,
+                before,
+                after,
+                kept,
+            } => eprintln!(
+                "[{t:7.1} s] {}: from {}: objective {after:.6} against {before:.6}, {}",
+                names[*index],
+                names[*from],
+                if *kept { "kept" } else { "not kept" }
+            ),
             SweepEvent::Finished {
                 index,
                 status,
@@ -126,7 +142,14 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
             ),
         }
     };
-    let results = run_sweep(&study, &members, &args.out, jobs, &report)?;
+    let mut results = run_sweep(&study, &members, &args.out, jobs, &report)?;
+    if args.polish {
+        let n = polish_sweep(&study, &members, &args.out, &report)?;
+        if !quiet {
+            eprintln!("polish: {n} member solutions improved");
+        }
+        results = run_sweep(&study, &members, &args.out, jobs, &|_| {})?;
+    }
     let csv = sweep_csv(&results);
     std::fs::write(args.out.join("sweep.csv"), &csv)
         .map_err(|e| format!("{}: {e}", args.out.join("sweep.csv").display()))?;

@@ -244,5 +244,19 @@ fn a_sweep_restarted_after_losing_a_member_skips_the_finished_one() {
         lines[0]
     );
     assert!(lines[2].starts_with("600,optimal"), "{}", lines[2]);
+    // A polishing pass solves each member again from the other's solution and keeps only
+    // a lower objective.
+    let mut p = a.clone();
+    p.push("--polish".into());
+    let o = upright(&p.iter().map(String::as_str).collect::<Vec<_>>());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("prosthesis.stiffness=400: from prosthesis.stiffness=600: objective"),
+        "{err}"
+    );
+    assert!(err.contains("member solutions improved"), "{err}");
+    let after = json(&out.join("prosthesis.stiffness=400/summary.json"));
+    assert!(after["objective"].as_f64().unwrap() <= first["objective"].as_f64().unwrap());
     std::fs::remove_dir_all(&out).ok();
 }

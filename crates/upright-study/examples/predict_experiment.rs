@@ -29,6 +29,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         p.settings.backend = upright_ocp::Backend::Ipopt;
     }
     p.settings.adaptive_barrier = std::env::var("ADAPTIVE").is_ok();
+    if std::env::var("LBFGS").is_ok() {
+        p.settings.hessian = upright_ocp::HessianMode::LimitedMemory;
+    }
     p.settings.print_level = std::env::var("PRINT")
         .ok()
         .and_then(|s| s.parse().ok())

@@ -65,6 +65,19 @@ pub enum SweepEvent {
         /// Primal infeasibility.
         infeasibility: f64,
     },
+    /// A member was solved again from a neighbour's solution (`polish_sweep`).
+    Polished {
+        /// Member index.
+        index: usize,
+        /// The neighbour it started from.
+        from: usize,
+        /// Its objective before.
+        before: f64,
+        /// The objective reached from the neighbour (NaN if that solve did not converge).
+        after: f64,
+        /// Whether the new solution replaced the old one.
+        kept: bool,
+    },
     /// A member finished (converged or not).
     Finished {
         /// Member index.
@@ -323,4 +336,64 @@ fn prepare_check(study: &Study, member: &Member) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", study.source.display()))?;
     }
     s.check_prediction().map(|_| ())
+}
+
+/// A second pass over a finished sweep, for problems with several local optima: each
+/// converged member is solved again from the solutions of its two nearest members, and a
+/// solution that converges to a lower objective replaces the member's files. Returns how
+/// many members improved. Members run one after the other (each solve uses the cores).
+pub fn polish_sweep(
+    study: &Study,
+    members: &[Member],
+    out: &Path,
+    report: &(dyn Fn(&SweepEvent) + Sync),
+) -> Result<usize, String> {
+    let dirs: Vec<PathBuf> = members.iter().map(|m| out.join(member_dir(m))).collect();
+    let mut improved = 0;
+    for i in 0..members.len() {
+        let p = prepare(study, &members[i])?;
+        let mut best = Summary::read(&dirs[i].join("summary.json")).map_err(|e| e.to_string())?;
+        if !best.converged {
+            continue;
+        }
+        let mut near: Vec<usize> = (0..members.len()).filter(|&j| j != i).collect();
+        near.sort_by(|&a, &b| distance(members, i, a).total_cmp(&distance(members, i, b)));
+        for &j in near.iter().take(2) {
+            let Ok(t) = read_sto(&dirs[j].join("solution.sto"), &p.model) else {
+                continue;
+            };
+            let mut last = Instant::now();
+            let mut progress = |it: &upright_ocp::Iteration| {
+                if last.elapsed().as_secs_f64() >= 5.0 {
+                    last = Instant::now();
+                    report(&SweepEvent::Iteration {
+                        index: i,
+                        iteration: it.iteration,
+                        objective: it.objective,
+                        infeasibility: it.primal_infeasibility,
+                    });
+                }
+                true
+            };
+            let sol = solve_member(&p, Some(&t), &mut progress)?;
+            let after = if sol.converged() {
+                sol.objective
+            } else {
+                f64::NAN
+            };
+            let kept = after < best.objective - 1e-9 * best.objective.abs();
+            report(&SweepEvent::Polished {
+                index: i,
+                from: j,
+                before: best.objective,
+                after,
+                kept,
+            });
+            if kept {
+                best = write_results(&dirs[i], &p, &sol)?;
+                improved += 1;
+            }
+        }
+    }
+    Ok(improved)
 }
