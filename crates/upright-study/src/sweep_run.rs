@@ -397,3 +397,74 @@ pub fn polish_sweep(
     }
     Ok(improved)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn members(values: &[f64]) -> Vec<Member> {
+        values
+            .iter()
+            .map(|&v| vec![("prosthesis.stiffness".to_string(), v)])
+            .collect()
+    }
+
+    fn state(n: usize) -> State {
+        State {
+            started: vec![false; n],
+            solved: (0..n).map(|_| None).collect(),
+            done: 0,
+            member_seconds: vec![],
+            error: None,
+        }
+    }
+
+    #[test]
+    fn picks_spread_first_then_nearest_to_solved() {
+        let m = members(&[400.0, 600.0, 800.0, 1000.0]);
+        let mut s = state(4);
+        assert_eq!(
+            pick(&s, &m),
+            Some((0, None)),
+            "the first member first, cold"
+        );
+        s.started[0] = true;
+        assert_eq!(
+            pick(&s, &m),
+            Some((3, None)),
+            "nothing solved: the farthest, cold"
+        );
+        s.started[3] = true;
+        s.solved[3] = Some(Arc::new(Trajectory::default()));
+        assert_eq!(
+            pick(&s, &m),
+            Some((2, Some(3))),
+            "nearest to the solved 1000"
+        );
+        s.started[2] = true;
+        s.solved[0] = Some(Arc::new(Trajectory::default()));
+        assert_eq!(
+            pick(&s, &m),
+            Some((1, Some(0))),
+            "600 is nearer the solved 400 than the solved 1000"
+        );
+        s.started[1] = true;
+        assert_eq!(pick(&s, &m), None);
+    }
+
+    #[test]
+    fn distances_scale_each_parameter_by_its_spread() {
+        let m: Vec<Member> = vec![
+            vec![("a".into(), 0.0), ("b".into(), 0.0)],
+            vec![("a".into(), 1000.0), ("b".into(), 0.0)],
+            vec![("a".into(), 0.0), ("b".into(), 0.01)],
+        ];
+        assert!((distance(&m, 0, 1) - 1.0).abs() < 1e-12);
+        assert!((distance(&m, 0, 2) - 1.0).abs() < 1e-12);
+        assert_eq!(member_dir(&m[2]), "a=0_b=0.01");
+        assert_eq!(
+            member_dir(&vec![("bounds.x.max".into(), 15f64.to_radians())]),
+            "bounds.x.max=0.261799"
+        );
+    }
+}

@@ -194,3 +194,73 @@ pub fn sweep_md(title: &str, results: &[MemberResult]) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::summary::NlpSize;
+    use crate::output::Summary;
+    use std::collections::BTreeMap;
+
+    fn result(k: f64, knee: f64, grf: f64) -> MemberResult {
+        let p = SidePeaks {
+            hip_extension_moment: 30.0,
+            knee_extension_moment: knee,
+            ankle_plantarflexion_moment: 50.0,
+            grf_vertical_peak_bw: grf,
+            ankle_dorsiflexion_peak_deg: 8.0,
+            hip_flexion_peak_deg: 110.0,
+        };
+        MemberResult {
+            member: vec![("prosthesis.stiffness".into(), k)],
+            dir: std::path::PathBuf::from("x"),
+            summary: Summary {
+                status: "optimal".into(),
+                converged: true,
+                iterations: 10,
+                objective: 100.0,
+                goals: BTreeMap::new(),
+                solve_seconds: 1.0,
+                nlp: NlpSize {
+                    variables: 1,
+                    constraints: 1,
+                },
+                body_weight_newtons: 600.0,
+                seat_off_time: Some(0.5),
+                peaks: [("amputated".to_string(), p), ("intact".to_string(), p)].into(),
+                parameters: BTreeMap::new(),
+                worst_violations: vec![],
+            },
+        }
+    }
+
+    #[test]
+    fn tables_give_changes_against_the_first_member() {
+        let r = vec![result(400.0, 50.0, 1.0), result(800.0, 55.0, 0.9)];
+        let csv = sweep_csv(&r);
+        let lines: Vec<&str> = csv.lines().collect();
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let row: Vec<&str> = lines[2].split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        assert_eq!(row[col("prosthesis.stiffness")], "800");
+        assert_eq!(
+            row[col("intact.knee_extension_moment.change_pct")],
+            "10.000"
+        );
+        assert_eq!(
+            row[col("amputated.grf_vertical_peak_bw.change_pct")],
+            "-10.000"
+        );
+        let md = sweep_md("t", &r);
+        assert!(
+            md.contains(
+                "| Peak knee extension moment (N·m) | intact | 50.000 | 55.000 (+10.0 %) |"
+            ),
+            "{md}"
+        );
+        assert!(
+            md.contains("| prosthesis.stiffness = 800 | 0.900 | 0.900 |"),
+            "{md}"
+        );
+    }
+}
