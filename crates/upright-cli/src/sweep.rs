@@ -8,7 +8,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 use upright_study::study::{Quantity, PARAMETERS};
-use upright_study::sweep_run::{member_dir, polish_sweep, run_sweep, Member, SweepEvent};
+use upright_study::sweep_run::{
+    member_dir, polish_sweep, read_results, run_sweep, Member, SweepEvent,
+};
 use upright_study::sweep_table::{sweep_csv, sweep_md};
 
 /// Arguments of `upright sweep`.
@@ -148,7 +150,7 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
         if !quiet {
             eprintln!("polish: {n} member solutions improved");
         }
-        results = run_sweep(&study, &members, &args.out, jobs, &|_| {})?;
+        results = read_results(&members, &args.out)?;
     }
     let csv = sweep_csv(&results);
     std::fs::write(args.out.join("sweep.csv"), &csv)

@@ -213,24 +213,20 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
 }
 
 impl Prepared {
-    /// Solves from the first guess, or from `warm` (a solution of a neighbouring problem:
-    /// primal and dual start when its sizes match, else its trajectory as the guess).
+    /// Solves from the first guess, or from `start` (e.g. a neighbouring problem's
+    /// trajectory; primal only).
     pub fn solve(
         &self,
-        warm: Option<&Solution>,
+        start: Option<&Trajectory>,
         progress: Option<Progress<'_>>,
     ) -> Result<Solution, String> {
         let t = &self.transcription;
-        let start = match warm {
-            Some(s) if s.warm_start().x.len() == t.num_variables() => s.warm_start().clone(),
-            Some(s) => upright_ocp::NlpStart {
-                x: t.initial_point(s.reached()).map_err(|e| e.to_string())?,
-                multipliers: None,
-            },
-            None => upright_ocp::NlpStart {
-                x: t.initial_point(&self.guess).map_err(|e| e.to_string())?,
-                multipliers: None,
-            },
+        let x = t
+            .initial_point(start.unwrap_or(&self.guess))
+            .map_err(|e| e.to_string())?;
+        let start = upright_ocp::NlpStart {
+            x,
+            multipliers: None,
         };
         t.solve_from(&start, &self.settings, progress, 0.0)
             .map_err(|e| e.to_string())

@@ -10,13 +10,13 @@
 //! not run again, so a sweep killed half-way loses nothing when restarted.
 
 use crate::output::{read_sto, Summary};
-use crate::predict::{prepare, Prepared};
+use crate::predict::prepare;
 use crate::results::write_results;
 use crate::study::Study;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
-use upright_ocp::{NlpStart, Solution, Trajectory};
+use upright_ocp::Trajectory;
 
 /// One member: its parameter values (name, SI value).
 pub type Member = Vec<(String, f64)>;
@@ -108,12 +108,11 @@ pub struct MemberResult {
     pub summary: Summary,
 }
 
-/// A warm start: the neighbour's trajectory.
-type Warm = Trajectory;
 
 struct State {
     started: Vec<bool>,
-    solved: Vec<Option<Arc<Warm>>>,
+    /// Per member: its trajectory once solved (the warm start of its neighbours).
+    solved: Vec<Option<Arc<Trajectory>>>,
     done: usize,
     member_seconds: Vec<f64>,
     error: Option<String>,
@@ -178,32 +177,41 @@ fn pick(state: &State, members: &[Member]) -> Option<(usize, Option<usize>)> {
     Some((far, None))
 }
 
-/// Solves one prepared member from `warm`.
-fn solve_member(
-    p: &Prepared,
-    warm: Option<&Warm>,
-    progress: upright_ocp::Progress<'_>,
-) -> Result<Solution, String> {
-    match warm {
-        None => p.solve(None, Some(progress)),
-        Some(t) => {
-            let x = p
-                .transcription
-                .initial_point(t)
-                .map_err(|e| e.to_string())?;
-            p.transcription
-                .solve_from(
-                    &NlpStart {
-                        x,
-                        multipliers: None,
-                    },
-                    &p.settings,
-                    Some(progress),
-                    0.0,
-                )
-                .map_err(|e| e.to_string())
+/// A progress callback that reports member `index`'s iterations every five seconds.
+fn member_progress<'a>(
+    index: usize,
+    report: &'a (dyn Fn(&SweepEvent) + Sync),
+) -> impl FnMut(&upright_ocp::Iteration) -> bool + 'a {
+    let mut last = Instant::now();
+    move |it: &upright_ocp::Iteration| {
+        if last.elapsed().as_secs_f64() >= 5.0 {
+            last = Instant::now();
+            report(&SweepEvent::Iteration {
+                index,
+                iteration: it.iteration,
+                objective: it.objective,
+                infeasibility: it.primal_infeasibility,
+            });
         }
+        true
     }
+}
+
+/// The results of `members` from their folders in `out` (each must have a
+/// `summary.json`).
+pub fn read_results(members: &[Member], out: &Path) -> Result<Vec<MemberResult>, String> {
+    members
+        .iter()
+        .map(|m| {
+            let dir = out.join(member_dir(m));
+            let summary = Summary::read(&dir.join("summary.json")).map_err(|e| e.to_string())?;
+            Ok(MemberResult {
+                member: m.clone(),
+                dir,
+                summary,
+            })
+        })
+        .collect()
 }
 
 /// Runs every member of `members` on `study` into `out/<member_dir>/`, `jobs` at a time.
@@ -263,21 +271,9 @@ pub fn run_sweep(
             warm_from: warm.as_ref().map(|(f, _)| *f),
         });
         let t = Instant::now();
-        let mut last = Instant::now();
-        let mut progress = |it: &upright_ocp::Iteration| {
-            if last.elapsed().as_secs_f64() >= 5.0 {
-                last = Instant::now();
-                report(&SweepEvent::Iteration {
-                    index: i,
-                    iteration: it.iteration,
-                    objective: it.objective,
-                    infeasibility: it.primal_infeasibility,
-                });
-            }
-            true
-        };
+        let mut progress = member_progress(i, report);
         let result = prepare(study, &members[i]).and_then(|p| {
-            let sol = solve_member(&p, warm.as_ref().map(|(_, w)| w.as_ref()), &mut progress)?;
+            let sol = p.solve(warm.as_ref().map(|(_, w)| w.as_ref()), Some(&mut progress))?;
             write_results(&out.join(member_dir(&members[i])), &p, &sol)?;
             Ok(sol)
         });
@@ -314,18 +310,7 @@ pub fn run_sweep(
     if let Some(e) = state.error {
         return Err(e);
     }
-    members
-        .iter()
-        .map(|m| {
-            let dir = out.join(member_dir(m));
-            let summary = Summary::read(&dir.join("summary.json")).map_err(|e| e.to_string())?;
-            Ok(MemberResult {
-                member: m.clone(),
-                dir,
-                summary,
-            })
-        })
-        .collect()
+    read_results(members, out)
 }
 
 /// Applies a member's parameters and checks the study, without solving anything.
@@ -362,20 +347,8 @@ pub fn polish_sweep(
             let Ok(t) = read_sto(&dirs[j].join("solution.sto"), &p.model) else {
                 continue;
             };
-            let mut last = Instant::now();
-            let mut progress = |it: &upright_ocp::Iteration| {
-                if last.elapsed().as_secs_f64() >= 5.0 {
-                    last = Instant::now();
-                    report(&SweepEvent::Iteration {
-                        index: i,
-                        iteration: it.iteration,
-                        objective: it.objective,
-                        infeasibility: it.primal_infeasibility,
-                    });
-                }
-                true
-            };
-            let sol = solve_member(&p, Some(&t), &mut progress)?;
+            let mut progress = member_progress(i, report);
+            let sol = p.solve(Some(&t), Some(&mut progress))?;
             let after = if sol.converged() {
                 sol.objective
             } else {
