@@ -6,10 +6,13 @@ mod equilibrium;
 mod example;
 mod ioc;
 mod model;
+mod png;
 mod predict;
 mod print;
 mod process;
+mod report;
 mod sweep;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +44,10 @@ enum Command {
     Predict(predict::PredictArgs),
     /// Run every member of a study's parameter list (a sweep), resumable.
     Sweep(sweep::SweepArgs),
+    /// One self-contained HTML report of result folders: animation, plots, tables.
+    Report(report::ReportArgs),
+    /// Compare a prediction with experimental mean and SD: RMSE, MAE (in SD), Pearson's r.
+    Validate(validate::ValidateArgs),
 }
 
 /// Any error a subcommand reports.
@@ -57,6 +64,8 @@ fn main() -> ExitCode {
         Command::Process(a) => process::run(&a),
         Command::Predict(a) => predict::run(&a),
         Command::Sweep(a) => sweep::run(&a),
+        Command::Report(a) => report::run(&a),
+        Command::Validate(a) => validate::run(&a),
     };
     match result {
         Ok(code) => code,

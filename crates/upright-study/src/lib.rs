@@ -2,10 +2,12 @@
 //! optimal control problems (in progress: the torque-driven implicit formulation).
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod guess;
 pub mod output;
 pub mod predict;
 pub mod process;
+pub mod report;
 pub mod results;
 pub mod study;
 pub mod sweep_run;

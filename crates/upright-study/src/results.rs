@@ -1,7 +1,7 @@
 //! The result folder of one prediction: `solution.sto`, `timeseries.csv`,
 //! `summary.json`, written whether or not the solve converged.
 
-use crate::output::{motion_figures, write_sto, ContactGroups, Side, Summary, TimeSeries};
+use crate::output::{motion_figures, write_sto, ContactGroups, RunInfo, Side, Summary, TimeSeries};
 use crate::predict::Prepared;
 use std::path::Path;
 use upright_ocp::Solution;
@@ -43,8 +43,32 @@ pub fn write_results(
     let figures = motion_figures(&series, &sides).map_err(|e| e.to_string())?;
     let mut summary = Summary::new(solution, &[], &figures);
     summary.parameters = prepared.parameters.iter().cloned().collect();
+    summary.run = Some(run_info(prepared, solution, &sides));
     summary
         .write(&dir.join("summary.json"))
         .map_err(|e| e.to_string())?;
     Ok(summary)
+}
+
+/// How `solution` was made from `prepared`.
+fn run_info(prepared: &Prepared, solution: &Solution, sides: &[Side]) -> RunInfo {
+    let model = prepared.study.model_path();
+    let model = std::fs::canonicalize(&model).unwrap_or(model);
+    RunInfo {
+        study_file: prepared.study.source.display().to_string(),
+        model_file: model.display().to_string(),
+        sides: sides
+            .iter()
+            .map(|s| (s.label.clone(), s.suffix.clone()))
+            .collect(),
+        backend: solution.backend.clone(),
+        backend_status: solution.backend_status.clone(),
+        transcription: solution.scheme.name().to_string(),
+        intervals: solution.intervals,
+        tolerance: prepared.settings.tolerance,
+        max_violation: solution.max_violation,
+        setup_seconds: solution.timings.setup_seconds,
+        evaluation_seconds: solution.timings.evaluation_seconds,
+        solver_seconds: solution.timings.solver_seconds,
+    }
 }

@@ -230,6 +230,7 @@ mod tests {
                 peaks: [("amputated".to_string(), p), ("intact".to_string(), p)].into(),
                 parameters: BTreeMap::new(),
                 worst_violations: vec![],
+                run: None,
             },
         }
     }

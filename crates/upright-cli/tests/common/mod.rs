@@ -20,3 +20,12 @@ pub fn repo(path: &str) -> String {
         .to_string_lossy()
         .into_owned()
 }
+
+pub mod cdp;
+
+/// A fresh temporary folder for test `name` (removed first if it exists).
+pub fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("upright-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}

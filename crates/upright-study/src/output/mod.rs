@@ -28,7 +28,7 @@ pub use peaks::{motion_figures, seat_off_time, side_peaks, MotionFigures, SidePe
 pub use series::{body_weight, TimeSeries};
 pub use side::{ContactGroups, Side};
 pub use sto::{Block, MocoTable};
-pub use summary::Summary;
+pub use summary::{RunInfo, Summary};
 
 #[cfg(test)]
 mod tests {

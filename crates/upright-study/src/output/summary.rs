@@ -64,6 +64,45 @@ pub struct Summary {
     pub parameters: BTreeMap<String, f64>,
     /// The worst violated constraints, largest first.
     pub worst_violations: Vec<WorstViolation>,
+    /// How the result was made: files, solver, transcription, timings (absent in
+    /// summaries written before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run: Option<RunInfo>,
+}
+
+/// How a result was made: what `upright report` shows besides the figures, and where it
+/// finds the model to draw.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    /// The study file, as given.
+    pub study_file: String,
+    /// The model file, absolute when it could be resolved.
+    pub model_file: String,
+    /// Sides of the body: label → coordinate-name suffix, in the study's order.
+    pub sides: Vec<(String, String)>,
+    /// Solver backend (`ripopt`, `ipopt`).
+    pub backend: String,
+    /// The solver's own status text.
+    pub backend_status: String,
+    /// Transcription scheme.
+    pub transcription: String,
+    /// Mesh intervals.
+    pub intervals: usize,
+    /// Convergence tolerance.
+    #[serde(with = "super::nullable")]
+    pub tolerance: f64,
+    /// Largest constraint violation reached.
+    #[serde(with = "super::nullable")]
+    pub max_violation: f64,
+    /// Building the transcription and the first point (s).
+    #[serde(with = "super::nullable")]
+    pub setup_seconds: f64,
+    /// Problem functions and their derivatives (s).
+    #[serde(with = "super::nullable")]
+    pub evaluation_seconds: f64,
+    /// Inside the solver (s).
+    #[serde(with = "super::nullable")]
+    pub solver_seconds: f64,
 }
 
 impl Summary {
@@ -102,6 +141,7 @@ impl Summary {
                     amount: v.amount,
                 })
                 .collect(),
+            run: None,
         }
     }
 
@@ -176,7 +216,30 @@ mod tests {
                 time: Some(0.3),
                 amount: 1e-7,
             }],
+            run: Some(RunInfo {
+                study_file: "studies/s.toml".into(),
+                model_file: "/m/model.osim".into(),
+                sides: vec![("amputated".into(), "_l".into())],
+                backend: "ripopt".into(),
+                backend_status: "Optimal".into(),
+                transcription: "hermite-simpson".into(),
+                intervals: 10,
+                tolerance: 1e-4,
+                max_violation: 1e-9,
+                setup_seconds: 0.1,
+                evaluation_seconds: 1.0,
+                solver_seconds: 2.0,
+            }),
         }
+    }
+
+    #[test]
+    fn reads_a_summary_without_run_information() {
+        let mut s = example();
+        s.run = None;
+        let text = s.to_json();
+        assert!(!text.contains("\"run\""));
+        assert_eq!(Summary::parse(&text, "s.json").unwrap(), s);
     }
 
     #[test]

@@ -61,6 +61,12 @@ pub fn read_table(path: &Path) -> Result<Table, TableError> {
 
 /// Parses the text of a table; `file` names it in errors.
 pub fn parse_table(text: &str, file: &str) -> Result<Table, TableError> {
+    parse_keyed_table(text, file, &["time"])
+}
+
+/// Parses a table whose first column is named one of `keys` (e.g. `percent` for data over
+/// normalised time) and increases; it is returned as [`Table::time`].
+pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table, TableError> {
     let err = |line: usize, message: String| TableError::Format {
         file: file.to_string(),
         line,
@@ -98,11 +104,13 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table, TableError> {
         ));
     };
     let names = split(header);
-    if names.first().map(|s| s.as_str()) != Some("time") || names.len() < 2 {
+    if !names.first().is_some_and(|s| keys.contains(&s.as_str())) || names.len() < 2 {
+        let keys: Vec<String> = keys.iter().map(|k| format!("`{k}`")).collect();
         return Err(err(
             start + 1,
             format!(
-                "the first column must be `time` followed by at least one column; found {names:?}"
+                "the first column must be {} followed by at least one column; found {names:?}",
+                keys.join(" or ")
             ),
         ));
     }
@@ -139,7 +147,10 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table, TableError> {
             if row[0] <= last {
                 return Err(err(
                     k + 1,
-                    format!("time {} does not increase (previous {last})", row[0]),
+                    format!(
+                        "{} {} does not increase (previous {last})",
+                        names[0], row[0]
+                    ),
                 ));
             }
         }

@@ -1,0 +1,12 @@
+//! Analysis of a prediction against what was measured: the motion's window in time
+//! ([`window`]), experimental mean and SD over normalised time ([`experiment`]), the
+//! agreement figures ([`metrics`]) and the validation tables ([`validation`]).
+
+pub mod experiment;
+pub mod metrics;
+pub mod validation;
+pub mod window;
+
+pub use experiment::{Experiment, ExperimentVariable};
+pub use validation::{validate, Validation, VariableAgreement};
+pub use window::{MotionWindow, ONSET_SPEED_DEG_PER_S};

@@ -1,0 +1,72 @@
+//! `upright report`: one self-contained HTML page of one or several result folders (a
+//! sweep): a stick-figure animation, plots over normalised time, the run's outcome, the
+//! peaks table and, given experimental data, validation figures and mean ± 2 SD bands.
+//!
+//! - [`result`]: a result folder as the report reads it; [`figure`]: its stick figure.
+//! - [`plots`]: which plots; [`plot`]: one plot as SVG; [`palette`]: line styles.
+//! - [`tables`]: outcome, failures, peaks, validation; [`page`]: the page.
+
+pub mod figure;
+mod html;
+pub mod page;
+pub mod palette;
+pub mod plot;
+pub mod plots;
+pub mod result;
+pub mod strobe;
+pub mod tables;
+
+pub use plot::Plot;
+pub use plots::{sections, Section};
+pub use result::{unique_labels, ReportResult};
+
+use crate::analysis::{validate, Experiment, Validation};
+
+/// Normalised times of the film strip (%).
+pub const STRIP_PERCENTS: [f64; 6] = [0.0, 20.0, 40.0, 60.0, 80.0, 100.0];
+
+/// A report, built.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// The HTML page.
+    pub html: String,
+    /// Every plot, for `--svg`/`--png` exports.
+    pub plots: Vec<Plot>,
+    /// The film strip of the first result (SVG), for `--svg`/`--png` exports.
+    pub strip: String,
+    /// Validation of each result against the experiment (label, figures).
+    pub validations: Vec<(String, Validation)>,
+}
+
+/// The report of `results`, titled `title`, with `experiment`'s bands and validation.
+pub fn build(
+    title: &str,
+    results: &[ReportResult],
+    experiment: Option<&Experiment>,
+) -> Result<Report, String> {
+    let mut validations = Vec::new();
+    if let Some(e) = experiment {
+        for r in results {
+            let file = r.dir.join("timeseries.csv").display().to_string();
+            validations.push((r.label.clone(), validate(&r.series, &file, e)?));
+        }
+    }
+    let sections = sections(results, experiment);
+    let html = page::page(
+        title,
+        results,
+        &sections,
+        &validations,
+        experiment.map(|e| e.file.as_str()),
+    );
+    let strip = results
+        .first()
+        .map(|r| strobe::strobe_svg(r, &STRIP_PERCENTS))
+        .unwrap_or_default();
+    Ok(Report {
+        html,
+        strip,
+        plots: sections.into_iter().flat_map(|s| s.plots).collect(),
+        validations,
+    })
+}

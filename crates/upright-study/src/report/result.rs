@@ -1,0 +1,130 @@
+//! A result folder as the report reads it: `summary.json`, `timeseries.csv`, and
+//! `solution.sto` drawn as a stick figure on the model the summary names.
+
+use super::figure::StickFigure;
+use crate::analysis::MotionWindow;
+use crate::output::{read_sto, ContactGroups, Side, Summary};
+use crate::process::{read_table, Table};
+use std::path::{Path, PathBuf};
+use upright_model::{read_file, ReadOptions};
+
+/// One result folder, loaded.
+#[derive(Debug, Clone)]
+pub struct ReportResult {
+    /// The folder.
+    pub dir: PathBuf,
+    /// Its label in legends: its swept parameters, else the folder's name.
+    pub label: String,
+    /// `summary.json`.
+    pub summary: Summary,
+    /// `timeseries.csv`.
+    pub series: Table,
+    /// Onset and end of its motion (0 and 100 %).
+    pub window: MotionWindow,
+    /// Sides of the body.
+    pub sides: Vec<Side>,
+    /// The model file drawn.
+    pub model_file: PathBuf,
+    /// The stick figure.
+    pub figure: StickFigure,
+}
+
+fn need(dir: &Path, name: &str) -> Result<PathBuf, String> {
+    let p = dir.join(name);
+    if p.is_file() {
+        Ok(p)
+    } else {
+        Err(format!(
+            "{}: not a result folder: it has no {name} (a folder written by `upright predict` \
+             or `upright sweep` has solution.sto, timeseries.csv and summary.json)",
+            dir.display()
+        ))
+    }
+}
+
+impl ReportResult {
+    /// Loads `dir`; the model is `model` when given, else the one its summary names.
+    pub fn load(dir: &Path, model: Option<&Path>) -> Result<Self, String> {
+        let summary_path = need(dir, "summary.json")?;
+        let series_path = need(dir, "timeseries.csv")?;
+        let sto_path = need(dir, "solution.sto")?;
+        let summary = Summary::read(&summary_path).map_err(|e| e.to_string())?;
+        let series = read_table(&series_path).map_err(|e| e.to_string())?;
+        let model_file = match (model, &summary.run) {
+            (Some(m), _) => m.to_path_buf(),
+            (None, Some(run)) => PathBuf::from(&run.model_file),
+            (None, None) => {
+                return Err(format!(
+                "{}: names no model file (written by an older upright); give it with --model FILE",
+                summary_path.display()
+            ))
+            }
+        };
+        if !model_file.is_file() {
+            return Err(format!(
+                "{}: the model file {} does not exist; give it with --model FILE",
+                summary_path.display(),
+                model_file.display()
+            ));
+        }
+        let model = read_file(&model_file, ReadOptions::default()).map_err(|e| e.to_string())?;
+        let sides: Vec<Side> = match &summary.run {
+            Some(run) if !run.sides.is_empty() => {
+                run.sides.iter().map(|(l, s)| Side::new(l, s)).collect()
+            }
+            _ => Side::left_right(),
+        };
+        let traj = read_sto(&sto_path, &model).map_err(|e| e.to_string())?;
+        let groups = ContactGroups::new(&model, &sides)
+            .map_err(|e| format!("{}: {e}", model_file.display()))?;
+        let figure =
+            StickFigure::compute(&model, &traj, &groups, &sides, summary.body_weight_newtons);
+        let label = if summary.parameters.is_empty() {
+            dir.file_name()
+                .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into())
+        } else {
+            summary
+                .parameters
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", crate::sweep_run::short_value(*v)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            label,
+            window: MotionWindow::of_series(&series),
+            summary,
+            series,
+            sides,
+            model_file,
+            figure,
+        })
+    }
+
+    /// The series column `name`, with its normalised times (%) and times (s).
+    pub fn curve(&self, name: &str) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+        let y = self.series.column(name)?;
+        let p = self
+            .series
+            .time
+            .iter()
+            .map(|&t| self.window.percent(t))
+            .collect();
+        Some((p, self.series.time.clone(), y.to_vec()))
+    }
+}
+
+/// Makes `labels` unique by appending the folder name to repeated ones.
+pub fn unique_labels(results: &mut [ReportResult]) {
+    for i in 0..results.len() {
+        let repeated = results
+            .iter()
+            .enumerate()
+            .any(|(j, r)| j != i && r.label == results[i].label);
+        if repeated {
+            let name = results[i].dir.display().to_string();
+            results[i].label = format!("{} ({name})", results[i].label);
+        }
+    }
+}
