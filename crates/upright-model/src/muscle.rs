@@ -1,6 +1,31 @@
-//! Muscles, parsed as data. Their force comes with the muscle models; until then they
-//! apply no force.
+//! Muscles: their data as read, and the De Groote-Fregly 2016 force model
+//! ([`DeGrooteFregly`]), generic over the scalar.
+//!
+//! - [`curves`]: the model's normalised curves.
+//! - [`DeGrooteFregly`]: the properties, with [`DeGrooteFregly::activation_derivative`],
+//!   [`DeGrooteFregly::rigid_tendon`], [`DeGrooteFregly::explicit_tendon`],
+//!   [`DeGrooteFregly::implicit_tendon`], and [`DeGrooteFregly::outputs`] choosing among
+//!   the three from the properties ([`MuscleState`] in, [`MuscleOutputs`] out).
+//! - [`Muscle::de_groote_fregly`]: a muscle's DGF properties, converted from
+//!   `Millard2012EquilibriumMuscle` or `Thelen2003Muscle` as Moco's `replaceMuscles`
+//!   does when asked to.
 
+mod activation;
+mod convert;
+pub mod curves;
+mod explicit;
+mod fiber;
+mod implicit;
+mod outputs;
+mod properties;
+mod rigid;
+
+pub(crate) use convert::{carried, Source, CARRIED_FLAGS};
+pub use outputs::{MuscleOutputs, MuscleState};
+pub use properties::{DeGrooteFregly, PropertyProblem, Tendon, TendonDynamicsMode};
+pub(crate) use properties::{FLAGS, NUMBERS};
+
+use crate::error::{ModelError, Result};
 use crate::path::GeometryPath;
 use std::collections::BTreeMap;
 
@@ -34,4 +59,41 @@ pub struct Muscle {
     pub parameters: BTreeMap<String, f64>,
     /// The path.
     pub path: GeometryPath,
+    /// Its De Groote-Fregly 2016 properties: as read for a `DeGrooteFregly2016Muscle`;
+    /// for the other models, the values Moco's `replaceMuscles` would give (use
+    /// [`Muscle::de_groote_fregly`], which refuses them unless conversion is asked for).
+    pub dgf: DeGrooteFregly,
+}
+
+impl Muscle {
+    /// The De Groote-Fregly 2016 properties of this muscle. A
+    /// `Millard2012EquilibriumMuscle` or `Thelen2003Muscle` is converted as Moco's
+    /// `DeGrooteFregly2016Muscle::replaceMuscles` does when `convert` is true, and is an
+    /// error otherwise.
+    pub fn de_groote_fregly(&self, convert: bool) -> Result<&DeGrooteFregly> {
+        if self.kind == MuscleKind::DeGrooteFregly2016 || convert {
+            Ok(&self.dgf)
+        } else {
+            Err(ModelError::UnknownName {
+                what: "De Groote-Fregly muscle",
+                name: self.name.clone(),
+                hint: format!(
+                    "it is a {}; ask for conversion to DeGrooteFregly2016Muscle \
+                     (as Moco's replaceMuscles)",
+                    self.kind.class_name()
+                ),
+            })
+        }
+    }
+}
+
+impl MuscleKind {
+    /// The OpenSim class name.
+    pub fn class_name(self) -> &'static str {
+        match self {
+            Self::DeGrooteFregly2016 => "DeGrooteFregly2016Muscle",
+            Self::Millard2012Equilibrium => "Millard2012EquilibriumMuscle",
+            Self::Thelen2003 => "Thelen2003Muscle",
+        }
+    }
 }

@@ -9,6 +9,7 @@
 mod bodies;
 mod constraints;
 mod contact;
+mod dgf;
 mod forces;
 mod frames;
 mod functions;

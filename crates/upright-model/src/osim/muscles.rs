@@ -48,15 +48,17 @@ pub(crate) fn parse_muscle(ctx: &mut Ctx, look: &Lookup, n: Node) -> Result<Opti
         Some(p) => parse_path(ctx, look, p)?,
         None => return Err(ctx.missing(n, "GeometryPath")),
     };
+    let dgf = super::dgf::read(ctx, n, kind)?;
     Ok(Some(Muscle {
         name: name_of(n).to_string(),
         kind,
-        max_isometric_force: ctx.positive_or(n, "max_isometric_force", 1.0)?,
+        max_isometric_force: ctx.positive_or(n, "max_isometric_force", 1000.0)?,
         optimal_fiber_length: ctx.positive_or(n, "optimal_fiber_length", 0.1)?,
         tendon_slack_length: ctx.nonneg_or(n, "tendon_slack_length", 0.2)?,
         pennation_angle_at_optimal: ctx.f64_or(n, "pennation_angle_at_optimal", 0.0)?,
         parameters,
         path,
+        dgf,
     }))
 }
 
