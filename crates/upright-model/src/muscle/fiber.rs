@@ -89,7 +89,7 @@ impl DeGrooteFregly {
         let fiber_force = active + elastic + damping;
         let along = fiber_force * g.cos_pennation;
         let (tendon_force, residual) = match tendon_force {
-            Some(t) => (t, t - along),
+            Some(t) => (t, (t - along) / fmax),
             None => (along, S::zero()),
         };
         MuscleOutputs {

@@ -10,7 +10,8 @@ impl DeGrooteFregly {
     /// Outputs with a compliant tendon in implicit form, for muscle-tendon `length` (m),
     /// `lengthening_speed` (m/s), `activation`, the normalised tendon force (a state) and
     /// its derivative (a control, 1/s). `equilibrium_residual` of the result (tendon
-    /// force minus fibre force along the tendon, N) must be driven to zero.
+    /// force minus fibre force along the tendon, over `max_isometric_force`) must be
+    /// driven to zero.
     pub fn implicit_tendon<S: Scalar>(
         &self,
         length: S,
@@ -53,8 +54,8 @@ mod tests {
         let (l, v, a, f) = (0.31_f64, -0.15, 0.6, 0.4);
         let e = m.explicit_tendon(l, v, a, f);
         let i = m.implicit_tendon(l, v, a, f, e.normalized_tendon_force_derivative);
-        assert!(i.equilibrium_residual.abs() < 1e-9 * m.max_isometric_force);
+        assert!(i.equilibrium_residual.abs() < 1e-12);
         assert!((i.fiber_velocity - e.fiber_velocity).abs() < 1e-12);
-        assert!((e.equilibrium_residual).abs() < 1e-9 * m.max_isometric_force);
+        assert!(e.equilibrium_residual.abs() < 1e-12);
     }
 }

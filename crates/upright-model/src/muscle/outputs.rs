@@ -32,8 +32,10 @@ pub struct MuscleOutputs<S> {
     /// d(normalised tendon force)/dt (1/s): computed in explicit mode, the given
     /// control in implicit mode, zero for a rigid tendon.
     pub normalized_tendon_force_derivative: S,
-    /// Fibre-tendon equilibrium residual (N), tendon force minus fibre force along the
-    /// tendon: the implicit mode's path constraint; zero by construction otherwise.
+    /// Fibre-tendon equilibrium residual, normalised as opensim-core 4.6 gives it:
+    /// (tendon force - fibre force along the tendon) / `max_isometric_force`. The
+    /// implicit mode's path constraint; zero for a rigid tendon, and in explicit mode
+    /// the damping force along the tendon (normalised).
     pub equilibrium_residual: S,
     /// Tendon length (m).
     pub tendon_length: S,
