@@ -157,7 +157,11 @@ impl Worst {
         for (k, (e, at)) in &self.0 {
             eprintln!("  {k:36} {e:9.2e}  ({at})");
         }
-        let bad: Vec<_> = self.0.iter().filter(|(_, (e, _))| !(*e <= RTOL)).collect();
+        let bad: Vec<_> = self
+            .0
+            .iter()
+            .filter(|(_, (e, _))| e.is_nan() || *e > RTOL)
+            .collect();
         assert!(bad.is_empty(), "{fixture}: above {RTOL:e}: {bad:?}");
     }
 }
