@@ -275,6 +275,22 @@ def sample_variant(path, convert, settings, poses, rng):
                     continue
                 row.append(num(getattr(d, getter)(state)))
             samples[name].append(row)
+        # Last (it changes the state): the equilibrium normalised tendon force at the
+        # same length, speed and activation, as computeInitialFiberEquilibrium finds it.
+        for d in muscles:
+            name = d.getName()
+            if name in dropped:
+                continue
+            if d.get_ignore_tendon_compliance():
+                samples[name][-1].append(0.0)
+                continue
+            try:
+                d.computeInitialFiberEquilibrium(state)
+                samples[name][-1].append(num(d.getNormalizedTendonForce(state)))
+            except RuntimeError as e:
+                # "Function has same sign at bounds of 0 and 5": no equilibrium.
+                assert "same sign" in str(e), str(e)
+                samples[name][-1].append(None)
     return samples
 
 
@@ -327,10 +343,12 @@ def main():
             "opensim_version": osim.__version__,
             "seed": SEED,
             "poses": N_POSES,
-            "columns": INPUTS + [k for k, _ in OUTPUTS],
+            "columns": INPUTS + [k for k, _ in OUTPUTS] + ["equilibrium_normalized_tendon_force"],
             "notes": "Rows: inputs set (length and lengthening_speed from OpenSim's path), then "
             "DeGrooteFregly2016Muscle getters after realizeAcceleration. Unused inputs are 0; "
             "equilibrium_residual (getEquilibriumResidual: over max_isometric_force in 4.6) is 0 for rigid tendons. "
+            "equilibrium_normalized_tendon_force: getNormalizedTendonForce after "
+            "computeInitialFiberEquilibrium at the same length, speed and activation (0 if rigid, null where OpenSim finds no sign change of the residual over [0, 5]). "
             "Outputs to 12 significant digits, inputs in full.",
             "muscles": {d.getName(): properties(d) for d in dgf_muscles(model)},
             "variants": [],

@@ -5,6 +5,9 @@
 //! - [`osim`] reads OpenSim 4.x models into a [`Model`].
 //! - [`dynamics`] computes kinematics, inverse dynamics (recursive Newton-Euler), the
 //!   mass matrix and forward dynamics, with actuator, passive and contact forces.
+//! - [`muscle`] holds muscles as read and the De Groote-Fregly 2016 muscle model
+//!   (activation dynamics; rigid, explicit and implicit tendons), with `Millard2012` and
+//!   `Thelen2003` muscles converted as Moco's `replaceMuscles` does.
 //! - [`report`] gives serialisable views by name: a model summary, and inverse dynamics
 //!   of states given by coordinate name.
 //!

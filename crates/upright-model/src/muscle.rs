@@ -5,7 +5,8 @@
 //! - [`DeGrooteFregly`]: the properties, with [`DeGrooteFregly::activation_derivative`],
 //!   [`DeGrooteFregly::rigid_tendon`], [`DeGrooteFregly::explicit_tendon`],
 //!   [`DeGrooteFregly::implicit_tendon`], and [`DeGrooteFregly::outputs`] choosing among
-//!   the three from the properties ([`MuscleState`] in, [`MuscleOutputs`] out).
+//!   the three from the properties ([`MuscleState`] in, [`MuscleOutputs`] out), and
+//!   [`DeGrooteFregly::equilibrium_normalized_tendon_force`] for initial states.
 //! - [`Muscle::de_groote_fregly`]: a muscle's DGF properties, converted from
 //!   `Millard2012EquilibriumMuscle` or `Thelen2003Muscle` as Moco's `replaceMuscles`
 //!   does when asked to.
@@ -13,6 +14,7 @@
 mod activation;
 mod convert;
 pub mod curves;
+mod equilibrium;
 mod explicit;
 mod fiber;
 mod implicit;

@@ -8,6 +8,8 @@
 //!   derivative the script set, every output agrees to [`RTOL`] relative, in rigid,
 //!   explicit and implicit tendon modes, with the study-style changes of each variant.
 //! - da/dt agrees to [`RTOL`] relative at random excitations and activations.
+//! - The equilibrium normalised tendon force agrees with `computeInitialFiberEquilibrium`
+//!   to [`RTOL`], and where OpenSim finds none upright finds none.
 //!
 //! Relative errors are taken against `max(|OpenSim's value|, floor)`, the floor being a
 //! tiny scale per quantity (1e-9 of the maximum isometric force for forces, 1e-9 of the
@@ -180,6 +182,7 @@ fn compare(fixture: &str) {
         .collect();
     let mut worst = Worst::default();
     let mut modes = std::collections::BTreeSet::new();
+    let mut no_equilibrium = 0;
     for variant in data["variants"].as_array().expect("variants") {
         let vname = variant["name"].as_str().expect("name");
         let mut count = 0;
@@ -191,7 +194,13 @@ fn compare(fixture: &str) {
             apply(&mut d, mname, &variant["settings"]);
             modes.insert(format!("{:?}", d.tendon()));
             for (k, row) in rows.as_array().expect("rows").iter().enumerate() {
-                let r: Vec<f64> = row.as_array().expect("row").iter().map(f).collect();
+                // null (no equilibrium found by OpenSim) becomes NaN.
+                let r: Vec<f64> = row
+                    .as_array()
+                    .expect("row")
+                    .iter()
+                    .map(|v| if v.is_null() { f64::NAN } else { f(v) })
+                    .collect();
                 let state = MuscleState {
                     length: r[0],
                     lengthening_speed: r[1],
@@ -201,8 +210,34 @@ fn compare(fixture: &str) {
                 };
                 let o = d.outputs(&state);
                 for (c, &key) in columns.iter().enumerate().skip(5) {
-                    if key == "equilibrium_residual" && d.ignore_tendon_compliance {
+                    if d.ignore_tendon_compliance
+                        && matches!(
+                            key,
+                            "equilibrium_residual" | "equilibrium_normalized_tendon_force"
+                        )
+                    {
                         continue; // not defined for a rigid tendon
+                    }
+                    if key == "equilibrium_normalized_tendon_force" {
+                        let ours = d.equilibrium_normalized_tendon_force(
+                            state.length,
+                            state.lengthening_speed,
+                            state.activation,
+                        );
+                        let theirs = r[c];
+                        if theirs.is_nan() {
+                            assert_eq!(ours, None, "{vname}/{mname} sample {k}: equilibrium");
+                            no_equilibrium += 1;
+                            continue;
+                        }
+                        let ours = ours.unwrap_or_else(|| {
+                            panic!("{vname}/{mname} sample {k}: no equilibrium, OpenSim {theirs}")
+                        });
+                        let err = (ours - theirs).abs() / theirs.abs().max(1e-9);
+                        worst.note(key, err, || {
+                            format!("{vname}/{mname} sample {k}: ours {ours:e}, OpenSim {theirs:e}")
+                        });
+                        continue;
                     }
                     let (ours, floor) =
                         column(&o, &d, key).unwrap_or_else(|| panic!("column {key}"));
@@ -223,6 +258,9 @@ fn compare(fixture: &str) {
         );
     }
     assert_eq!(modes.len(), 3, "{fixture}: tendon models covered {modes:?}");
+    eprintln!(
+        "{fixture}: {no_equilibrium} samples without equilibrium in both OpenSim and upright"
+    );
     for table in data["activation"].as_array().expect("activation") {
         let b = f(&table["smoothing"]);
         for (mname, rows) in table["samples"].as_object().expect("samples") {
