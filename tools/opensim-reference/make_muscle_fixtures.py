@@ -5,9 +5,12 @@ Usage (from the repository root, with OpenSim 4.6 from PyPI in a venv outside gi
 
     .venv-ref/bin/python tools/opensim-reference/make_muscle_fixtures.py
 
-Models: ../shared/models/2D_gait.osim (DeGrooteFregly2016Muscle as shipped) and
+Models: ../shared/models/2D_gait.osim (DeGrooteFregly2016Muscle as shipped),
 ../shared/models/squatToStand_3dof9musc.osim after
-DeGrooteFregly2016Muscle.replaceMuscles(model) (it ships Millard2012EquilibriumMuscle).
+DeGrooteFregly2016Muscle.replaceMuscles(model) (it ships Millard2012EquilibriumMuscle),
+and crates/upright-model/tests/fixtures/converted_muscles.osim, which this script writes
+(Thelen2003Muscle and Millard2012EquilibriumMuscle with non-default values), also after
+replaceMuscles.
 Output: crates/upright-model/tests/fixtures/muscles_<model>.json with
 
 - "muscles": every DGF property OpenSim holds for each muscle (after the conversion),
@@ -27,7 +30,8 @@ Output: crates/upright-model/tests/fixtures/muscles_<model>.json with
   keeps the time constants and the smoothing of the first muscle it evaluates in
   function-local statics for the rest of the process, so each such table comes from a
   fresh Python process (this script run with --activation) and the script checks that
-  all muscles of the model share those three values.
+  all muscles in it share those three values; where a model's muscles differ, each
+  muscle gets its own process with the other muscles removed.
 """
 
 import json
@@ -51,9 +55,12 @@ N_ACTIVATION = 40
 SEED = 20261213
 DIGITS = 12
 
+CONVERTED = os.path.join(OUT, "converted_muscles.osim")
 MODELS = [
     ("2D_gait", os.path.join(SHARED, "2D_gait.osim"), False),
     ("squatToStand_3dof9musc", os.path.join(SHARED, "squatToStand_3dof9musc.osim"), True),
+    # Written by make_converted_model: Thelen and Millard muscles with non-default values.
+    ("converted_muscles", CONVERTED, True),
 ]
 
 # Per model: (variant name, settings). "ignore_tendon_compliance" None keeps the file's.
@@ -71,6 +78,10 @@ VARIANTS = {
                 "ignore_passive_fiber_force": ["hamstrings_r", "soleus_l"],
             },
         ),
+    ],
+    "converted_muscles": [
+        ("as_converted", {}),
+        ("implicit", {"ignore_tendon_compliance": False, "tendon_compliance_dynamics_mode": "implicit"}),
     ],
     "squatToStand_3dof9musc": [
         # As converted: some tendons rigid, the others compliant in explicit mode.
@@ -136,6 +147,50 @@ IMPLICIT_DERIVATIVE = "implicitderiv_normalized_tendon_force"
 def num(x):
     """An output, to DIGITS significant digits."""
     return float(f"{x:.{DIGITS}g}")
+
+
+def make_converted_model(path):
+    """A shank on a pin knee with a Thelen2003Muscle at its defaults, one with other values
+    for every property replaceMuscles carries over, and a Millard2012EquilibriumMuscle
+    likewise (the squat model's Millard muscles keep most defaults)."""
+    m = osim.Model()
+    m.setName("converted_muscles")
+    shank = osim.Body("shank", 3.0, osim.Vec3(0, -0.2, 0), osim.Inertia(0.05, 0.01, 0.05))
+    m.addBody(shank)
+    knee = osim.PinJoint("knee", m.getGround(), osim.Vec3(0), osim.Vec3(0), shank, osim.Vec3(0), osim.Vec3(0))
+    knee.updCoordinate().setName("knee_angle")
+    knee.updCoordinate().setRangeMin(-1.5)
+    knee.updCoordinate().setRangeMax(1.0)
+    m.addJoint(knee)
+
+    def add(muscle, y):
+        muscle.addNewPathPoint("origin", m.getGround(), osim.Vec3(0.05, 0.3, 0))
+        muscle.addNewPathPoint("insertion", shank, osim.Vec3(0.04, y, 0))
+        m.addForce(muscle)
+
+    add(osim.Thelen2003Muscle("thelen_default", 800, 0.09, 0.25, 0.1), -0.05)
+    t = osim.Thelen2003Muscle("thelen_custom", 1200, 0.07, 0.3, 0.2)
+    t.set_FmaxTendonStrain(0.033)
+    t.set_FmaxMuscleStrain(0.5)
+    t.set_activation_time_constant(0.02)
+    t.set_deactivation_time_constant(0.07)
+    t.set_default_activation(0.2)
+    t.set_ignore_tendon_compliance(True)
+    t.setMinControl(0.02)
+    t.setMaxControl(0.95)
+    t.setMaxContractionVelocity(8)
+    add(t, -0.08)
+    mi = osim.Millard2012EquilibriumMuscle("millard_custom", 1500, 0.1, 0.3, 0.15)
+    mi.set_fiber_damping(0.05)
+    mi.set_activation_time_constant(0.012)
+    mi.set_deactivation_time_constant(0.05)
+    mi.set_default_activation(0.1)
+    mi.upd_FiberForceLengthCurve().set_strain_at_one_norm_force(0.6)
+    mi.upd_TendonForceLengthCurve().set_strain_at_one_norm_force(0.04)
+    mi.set_ignore_activation_dynamics(True)
+    add(mi, -0.1)
+    m.finalizeConnections()
+    m.printToXML(path)
 
 
 def load(path, convert):
@@ -294,9 +349,16 @@ def sample_variant(path, convert, settings, poses, rng):
     return samples
 
 
-def activation_table(label, path, convert, smoothing):
-    """Run in a fresh process: da/dt at random (e, a) for every muscle."""
+def activation_table(label, path, convert, smoothing, only=None):
+    """Run in a fresh process: da/dt at random (e, a) for every muscle (or only the muscle
+    `only`, the others removed from the model)."""
     model = load(path, convert)
+    if only is not None:
+        forces = model.updForceSet()
+        for i in reversed(range(forces.getSize())):
+            if osim.Muscle.safeDownCast(forces.get(i)) is not None and forces.get(i).getName() != only:
+                forces.remove(i)
+        model.finalizeFromProperties()
     muscles = dgf_muscles(model)
     if smoothing is not None:
         for d in muscles:
@@ -325,12 +387,14 @@ def activation_table(label, path, convert, smoothing):
 
 def main():
     osim.Logger.setLevelString("error")
-    if len(sys.argv) == 4 and sys.argv[1] == "--activation":
+    if len(sys.argv) in (4, 5) and sys.argv[1] == "--activation":
         label, smoothing = sys.argv[2], sys.argv[3]
+        only = sys.argv[4] if len(sys.argv) == 5 else None
         label, path, convert = next(m for m in MODELS if m[0] == label)
-        json.dump(activation_table(label, path, convert, None if smoothing == "file" else float(smoothing)),
-                  sys.stdout)
+        b = None if smoothing == "file" else float(smoothing)
+        json.dump(activation_table(label, path, convert, b, only), sys.stdout)
         return 0
+    make_converted_model(CONVERTED)
     rng = random.Random(SEED)
     for label, path, convert in MODELS:
         model = load(path, convert)
@@ -358,10 +422,16 @@ def main():
             samples = sample_variant(path, convert, settings, poses, rng)
             data["variants"].append({"name": name, "settings": settings, "samples": samples})
             print(f"{label}/{name}: {sum(len(s) for s in samples.values())} samples")
+        # One process per table; per muscle where the muscles' constants differ.
+        consts = {(p["activation_time_constant"], p["deactivation_time_constant"],
+                   p["activation_dynamics_smoothing"]) for p in data["muscles"].values()}
+        groups = [[]] if len(consts) == 1 else [
+            [name] for name, p in data["muscles"].items() if not p["ignore_activation_dynamics"]]
         for smoothing in ("file", "10"):
-            out = subprocess.run([sys.executable, __file__, "--activation", label, smoothing],
-                                 check=True, capture_output=True, text=True).stdout
-            data["activation"].append(json.loads(out))
+            for group in groups:
+                out = subprocess.run([sys.executable, __file__, "--activation", label, smoothing] + group,
+                                     check=True, capture_output=True, text=True).stdout
+                data["activation"].append(json.loads(out))
         out = os.path.join(OUT, f"muscles_{label}.json")
         with open(out, "w") as fh:
             json.dump(data, fh, separators=(",", ":"))

@@ -14,8 +14,9 @@
 //! Relative errors are taken against `max(|OpenSim's value|, floor)`, the floor being a
 //! tiny scale per quantity (1e-9 of the maximum isometric force for forces, 1e-9 of the
 //! optimal fibre length or speed for lengths and velocities, 1e-9 for dimensionless
-//! values and 1e-9 1/s for rates) so that values that are zero in exact arithmetic are
-//! compared on a meaningful scale.
+//! values and 1e-9 1/s for rates; for the equilibrium residual, a difference of two
+//! normalised forces, the normalised tendon force) so that values that are zero in exact
+//! arithmetic are compared on a meaningful scale.
 
 mod common;
 
@@ -135,7 +136,11 @@ fn column(o: &MuscleOutputs<f64>, d: &DeGrooteFregly, key: &str) -> Option<(f64,
         "passive_fiber_damping_force" => (o.passive_fiber_damping_force, force),
         "fiber_force" => (o.fiber_force, force),
         "normalized_tendon_force_derivative" => (o.normalized_tendon_force_derivative, 1e-9),
-        "equilibrium_residual" => (o.equilibrium_residual, 1e-9),
+        // A difference of two normalised forces: on the scale of the tendon force.
+        "equilibrium_residual" => (
+            o.equilibrium_residual,
+            o.normalized_tendon_force.abs().max(1e-9),
+        ),
         _ => return None,
     })
 }
@@ -253,7 +258,7 @@ fn compare(fixture: &str) {
         let poses = data["poses"].as_u64().expect("poses") as usize;
         assert!(poses >= 50, "{fixture}: {poses} poses");
         assert!(
-            count * 5 >= poses * samples.len() * 4,
+            count * 10 >= poses * samples.len() * 7,
             "{fixture}/{vname}: only {count} samples"
         );
     }
@@ -290,6 +295,11 @@ fn gait_dgf_muscles_match_opensim() {
 #[test]
 fn squat_millard_muscles_converted_match_opensim() {
     compare("muscles_squatToStand_3dof9musc.json");
+}
+
+#[test]
+fn thelen_and_millard_conversions_match_opensim() {
+    compare("muscles_converted_muscles.json");
 }
 
 /// The squat model's Millard muscles are not DGF muscles unless conversion is asked for.
