@@ -100,6 +100,18 @@ pub enum ModelError {
         /// Why, or what to give instead.
         hint: String,
     },
+    /// A muscle of another model was used as a De Groote-Fregly muscle without asking
+    /// for conversion.
+    #[error(
+        "muscle '{name}' is a {class}: ask for its conversion to DeGrooteFregly2016Muscle \
+         (as Moco's replaceMuscles does)"
+    )]
+    NotConverted {
+        /// The muscle.
+        name: String,
+        /// Its OpenSim class.
+        class: &'static str,
+    },
     /// The joints do not make a tree rooted at ground.
     #[error("{file}: bad topology: {message}")]
     Topology {

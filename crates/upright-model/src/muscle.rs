@@ -76,14 +76,9 @@ impl Muscle {
         if self.kind == MuscleKind::DeGrooteFregly2016 || convert {
             Ok(&self.dgf)
         } else {
-            Err(ModelError::UnknownName {
-                what: "De Groote-Fregly muscle",
+            Err(ModelError::NotConverted {
                 name: self.name.clone(),
-                hint: format!(
-                    "it is a {}; ask for conversion to DeGrooteFregly2016Muscle \
-                     (as Moco's replaceMuscles)",
-                    self.kind.class_name()
-                ),
+                class: self.kind.class_name(),
             })
         }
     }

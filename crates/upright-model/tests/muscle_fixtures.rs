@@ -314,7 +314,13 @@ fn conversion_must_be_asked_for() {
     )
     .expect("model loads");
     let m = &model.muscles[0];
-    let e = m.de_groote_fregly(false).unwrap_err().to_string();
-    assert!(e.contains("Millard2012EquilibriumMuscle"), "{e}");
+    match m.de_groote_fregly(false) {
+        Err(e @ upright_model::ModelError::NotConverted { .. }) => {
+            let text = e.to_string();
+            assert!(text.contains("Millard2012EquilibriumMuscle"), "{text}");
+            assert!(text.contains(&m.name), "{text}");
+        }
+        other => panic!("expected NotConverted, got {other:?}"),
+    }
     assert!(m.de_groote_fregly(true).is_ok());
 }
