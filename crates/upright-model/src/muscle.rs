@@ -42,7 +42,8 @@ pub enum MuscleKind {
     Thelen2003,
 }
 
-/// A muscle: its parameters and path. It applies no force yet.
+/// A muscle: its parameters, path and De Groote-Fregly properties. The multibody dynamics
+/// does not apply its force yet (that needs its path length and moment arms).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Muscle {
     /// Name in the file.

@@ -16,7 +16,8 @@ impl DeGrooteFregly {
     ///
     /// As in opensim-core, the force-velocity multiplier is
     /// `(F̃T / cos α - f_PE) / (a f_L)`, without the damping force, and the fibre force
-    /// then includes damping (so the residual is the damping force along the tendon).
+    /// then includes damping (so the equilibrium residual is minus the normalised damping
+    /// force along the tendon).
     /// It divides by `a f_L`: zero activation gives an infinite derivative.
     pub fn explicit_tendon<S: Scalar>(
         &self,
