@@ -10,6 +10,36 @@
 //! - [`Muscle::de_groote_fregly`]: a muscle's DGF properties, converted from
 //!   `Millard2012EquilibriumMuscle` or `Thelen2003Muscle` as Moco's `replaceMuscles`
 //!   does when asked to.
+//!
+//! ```
+//! use upright_model::muscle::{DeGrooteFregly, MuscleState, TendonDynamicsMode};
+//!
+//! // opensim-core's default muscle (1000 N, 0.1 m fibres, 0.2 m tendon), rigid tendon.
+//! let rigid = DeGrooteFregly { ignore_tendon_compliance: true, ..DeGrooteFregly::default() };
+//! let state = MuscleState {
+//!     length: 0.3_f64, // tendon slack length + optimal fibre length
+//!     lengthening_speed: 0.0,
+//!     activation: 0.5,
+//!     normalized_tendon_force: 0.0,            // unused with a rigid tendon
+//!     normalized_tendon_force_derivative: 0.0, // unused with a rigid tendon
+//! };
+//! let o = rigid.outputs(&state);
+//! assert!((o.normalized_fiber_length - 1.0).abs() < 1e-12);
+//! assert!((o.active_fiber_force - 500.0).abs() < 1e-9); // a × f_L(1) × f_V(0) × 1000 N
+//!
+//! // Implicit compliant tendon: normalised tendon force is a state, its derivative a
+//! // control, and the residual a path constraint; start from equilibrium.
+//! let implicit = DeGrooteFregly {
+//!     tendon_compliance_dynamics_mode: TendonDynamicsMode::Implicit,
+//!     ..DeGrooteFregly::default()
+//! };
+//! let f = implicit.equilibrium_normalized_tendon_force(0.305, 0.0, 0.5).unwrap();
+//! let o = implicit.outputs(&MuscleState { normalized_tendon_force: f, length: 0.305, ..state });
+//! assert!(o.equilibrium_residual.abs() < 1e-12);
+//!
+//! // Activation dynamics (b = activation_dynamics_smoothing, 0.1 by default).
+//! assert!(implicit.activation_derivative(1.0, 0.5) > 0.0);
+//! ```
 
 mod activation;
 mod convert;
