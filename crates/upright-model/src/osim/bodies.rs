@@ -5,7 +5,7 @@ use super::xml::{child, name_of, set_objects, text_of, Ctx};
 use crate::body::Body;
 use crate::error::Result;
 use crate::math::Mat3;
-use crate::path::{WrapObject, WrapShape};
+use crate::path::{quadrant, Quadrant, WrapObject, WrapShape};
 use roxmltree::Node;
 
 /// True for the body classes the reader knows.
@@ -57,12 +57,21 @@ pub(crate) fn parse_wraps(ctx: &mut Ctx, n: Node, body: usize) -> Result<Vec<Wra
                 continue;
             }
         };
+        let text = text_of(w, "quadrant").unwrap_or("all");
+        let quadrant = Quadrant::parse(text).ok_or_else(|| {
+            ctx.invalid(
+                w,
+                "quadrant",
+                text,
+                &format!("unknown quadrant; expected {}", quadrant::ACCEPTED),
+            )
+        })?;
         out.push(WrapObject {
             name: name_of(w).to_string(),
             body,
             pose: pose(ctx, w, "translation", "xyz_body_rotation")?,
             shape,
-            quadrant: text_of(w, "quadrant").unwrap_or("all").to_string(),
+            quadrant,
             active: ctx.bool_or(w, "active", true)?,
         });
     }

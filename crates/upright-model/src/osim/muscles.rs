@@ -76,15 +76,65 @@ fn parse_path(ctx: &mut Ctx, look: &Lookup, p: Node) -> Result<GeometryPath> {
                 continue;
             }
             let target = ctx.str_req(w, "wrap_object")?;
-            let wrap_object = look.wrap(ctx, w, target)?;
+            let (wrap_object, class) = look.wrap(ctx, w, target)?;
+            if class != "WrapCylinder" {
+                return Err(ctx.invalid(
+                    w,
+                    "wrap_object",
+                    target,
+                    &format!("is a {class}; upright wraps paths over WrapCylinder only"),
+                ));
+            }
+            let range = wrap_range(ctx, w, path.points.len())?;
             path.wraps.push(PathWrap {
                 name: name_of(w).to_string(),
                 wrap_object,
                 method: text_of(w, "method").unwrap_or("hybrid").to_string(),
+                range,
             });
         }
     }
     Ok(path)
+}
+
+/// A `PathWrap`'s `range` (1-based path point numbers, below 1 for the first or last
+/// point) as 0-based inclusive indices into a path of `n` points.
+fn wrap_range(ctx: &Ctx, w: Node, n: usize) -> Result<[usize; 2]> {
+    let r = ctx.fixed_or(w, "range", [-1.0, -1.0])?;
+    let text = format!("{} {}", r[0], r[1]);
+    let bad = |why: &str| {
+        ctx.invalid(
+            w,
+            "range",
+            &text,
+            &format!(
+                "{why}; expected two whole numbers, path point numbers from 1 to {n} \
+                 (below 1: the first or last point), the first not after the second"
+            ),
+        )
+    };
+    if n < 2 {
+        return Err(bad("the path has fewer than two points"));
+    }
+    if r.iter().any(|v| v.fract() != 0.0) {
+        return Err(bad("not whole numbers"));
+    }
+    let pick = |v: f64, default: usize| -> Option<usize> {
+        if v < 1.0 {
+            Some(default)
+        } else if v <= n as f64 {
+            Some(v as usize - 1)
+        } else {
+            None
+        }
+    };
+    let (Some(first), Some(last)) = (pick(r[0], 0), pick(r[1], n - 1)) else {
+        return Err(bad("beyond the path's points"));
+    };
+    if first > last {
+        return Err(bad("first after last"));
+    }
+    Ok([first, last])
 }
 
 fn socket<'a>(n: Node<'a, '_>, new: &str, old: &str) -> Option<&'a str> {
@@ -133,6 +183,8 @@ fn parse_point(ctx: &mut Ctx, look: &Lookup, pt: Node) -> Result<Option<PathPoin
             }
             PathPointKind::Moving {
                 components: Box::new(comps),
+                frame: x_bf,
+                local,
             }
         }
     };

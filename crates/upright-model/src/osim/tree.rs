@@ -28,7 +28,7 @@ pub(crate) struct Lookup<'t, 'a, 'input> {
     coordinates: Vec<(String, bool)>,
     spheres: Vec<String>,
     half_spaces: Vec<String>,
-    wraps: Vec<String>,
+    wraps: Vec<(String, &'static str)>,
 }
 
 fn last_segment(path: &str) -> &str {
@@ -68,12 +68,13 @@ impl Lookup<'_, '_, '_> {
             .ok_or_else(|| ctx.not_found(n, "contact half-space", path))
     }
 
-    /// Wrap object index by name.
-    pub fn wrap(&self, ctx: &Ctx, n: Node, path: &str) -> Result<usize> {
+    /// Wrap object index by name, and its class (`WrapCylinder`, ...).
+    pub fn wrap(&self, ctx: &Ctx, n: Node, path: &str) -> Result<(usize, &'static str)> {
         let name = last_segment(path);
         self.wraps
             .iter()
-            .position(|s| s == name)
+            .position(|(s, _)| s == name)
+            .map(|i| (i, self.wraps[i].1))
             .ok_or_else(|| ctx.not_found(n, "wrap object", path))
     }
 
@@ -266,7 +267,10 @@ pub(crate) fn build<'a, 'input>(
             .collect(),
         spheres: spheres.iter().map(|s| s.name.clone()).collect(),
         half_spaces: half_spaces.iter().map(|h| h.name.clone()).collect(),
-        wraps: wrap_objects.iter().map(|w| w.name.clone()).collect(),
+        wraps: wrap_objects
+            .iter()
+            .map(|w| (w.name.clone(), w.shape.class()))
+            .collect(),
     };
     let mut couplers = Vec::new();
     for &c in &parts.constraints {

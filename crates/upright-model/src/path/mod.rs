@@ -1,4 +1,24 @@
-//! Muscle paths and wrap objects, parsed as data (no path length yet).
+//! Muscle paths (`GeometryPath`) and the wrap objects they wrap over, and their length,
+//! lengthening speed and moment arms.
+//!
+//! - [`path_length`] evaluates one path on given [`Kinematics`](crate::dynamics::Kinematics),
+//!   generic over the scalar, so dual numbers carry exact derivatives through it.
+//! - [`muscle_lengths`], [`moment_arms`], [`lengthening_speed`] and [`PathValues`] are the
+//!   entry points by generalised coordinates (coupled coordinates follow their couplers, so
+//!   moment arms are total derivatives).
+//! - [`cylinder`] holds the geodesic over a `WrapCylinder`.
+//!
+//! Conventions follow OpenSim: the moment arm about a coordinate is `-dL/dq` (a muscle
+//! that shortens as the coordinate grows has a positive moment arm about it).
+
+pub mod cylinder;
+mod evaluate;
+pub mod quadrant;
+mod values;
+
+pub use evaluate::path_length;
+pub use quadrant::Quadrant;
+pub use values::{lengthening_speed, moment_arms, muscle_lengths, PathValues};
 
 use crate::function::Function;
 use crate::math::{Transform, Vec3};
@@ -30,8 +50,14 @@ pub enum PathPointKind {
     },
     /// `MovingPathPoint`: each location component a function of a coordinate.
     Moving {
-        /// `(coordinate, function)` for x, y and z; `None` keeps `location`'s component.
+        /// `(coordinate, function)` for x, y and z, giving the location in the point's
+        /// frame (`frame`); `None` keeps that component of the frame-local `location`
+        /// given in the file.
         components: Box<[Option<(usize, Function)>; 3]>,
+        /// Pose of the point's frame (`socket_parent_frame`) in the body.
+        frame: Transform<f64>,
+        /// The file's `location` in that frame (m), used for components without a function.
+        local: Vec3<f64>,
     },
 }
 
@@ -46,8 +72,8 @@ pub struct WrapObject {
     pub pose: Transform<f64>,
     /// Shape.
     pub shape: WrapShape,
-    /// `quadrant` restriction as written (`all`, `+x`, `-y`...).
-    pub quadrant: String,
+    /// `quadrant`: the side of the object a path may wrap over.
+    pub quadrant: Quadrant,
     /// Whether it is active.
     pub active: bool,
 }
@@ -74,6 +100,17 @@ pub enum WrapShape {
     },
 }
 
+impl WrapShape {
+    /// The OpenSim class name (`WrapCylinder`, `WrapSphere`, `WrapEllipsoid`).
+    pub fn class(&self) -> &'static str {
+        match self {
+            WrapShape::Cylinder { .. } => "WrapCylinder",
+            WrapShape::Sphere { .. } => "WrapSphere",
+            WrapShape::Ellipsoid { .. } => "WrapEllipsoid",
+        }
+    }
+}
+
 /// A reference from a path to a wrap object (`PathWrap`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathWrap {
@@ -81,8 +118,12 @@ pub struct PathWrap {
     pub name: String,
     /// Index into the model's wrap objects.
     pub wrap_object: usize,
-    /// Wrapping method as written (`hybrid`, `midpoint`, `axial`).
+    /// Wrapping method as written (`hybrid`, `midpoint`, `axial`; only ellipsoids use it).
     pub method: String,
+    /// First and last path point (0-based, inclusive, indices into
+    /// [`GeometryPath::points`]) whose segments may wrap: OpenSim's 1-based `range`,
+    /// with values below 1 meaning the first or last point.
+    pub range: [usize; 2],
 }
 
 /// A muscle's path: its points and wraps.
