@@ -75,7 +75,24 @@ impl Lookup<'_, '_, '_> {
             .iter()
             .position(|(s, _)| s == name)
             .map(|i| (i, self.wraps[i].1))
-            .ok_or_else(|| ctx.not_found(n, "wrap object", path))
+            .ok_or_else(|| {
+                let mut known: Vec<&str> = self.wraps.iter().map(|(s, _)| s.as_str()).collect();
+                let more = known.len().saturating_sub(40);
+                known.truncate(40);
+                let list = if known.is_empty() {
+                    "the model has none".to_string()
+                } else if more > 0 {
+                    format!("the model has {} and {more} more", known.join(", "))
+                } else {
+                    format!("the model has {}", known.join(", "))
+                };
+                ctx.invalid(
+                    n,
+                    "wrap_object",
+                    path,
+                    &format!("no wrap object of that name; {list}"),
+                )
+            })
     }
 
     /// A frame as (final body index, pose in body).
