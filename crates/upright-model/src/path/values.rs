@@ -10,7 +10,7 @@
 use super::path_length;
 use crate::dynamics::kinematics;
 use crate::model::Model;
-use num_dual::{Dual, DualSVec64};
+use num_dual::{Dual, Dual64};
 use upright_scalar::Scalar;
 
 /// Path length (m) of every muscle (order of [`Model::muscles`]) at the generalised
@@ -58,9 +58,6 @@ pub fn moment_arms<S: Scalar>(model: &Model, q: &[S]) -> Vec<Vec<S>> {
     out
 }
 
-/// Directions seeded per pass in [`PathValues::new`].
-const WIDTH: usize = 4;
-
 /// Every muscle's path length, lengthening speed and moment arms at one state, in `f64`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathValues {
@@ -73,8 +70,8 @@ pub struct PathValues {
 }
 
 impl PathValues {
-    /// Evaluate at generalised coordinates `q` and speeds `u` ([`Model::ndof`] each),
-    /// with dual numbers of width 4 (one kinematics pass per four coordinates).
+    /// Evaluate at generalised coordinates `q` and speeds `u` ([`Model::ndof`] each): one
+    /// pass in `Dual64` per coordinate (on the squat model this beat wider vector duals).
     pub fn new(model: &Model, q: &[f64], u: &[f64]) -> Self {
         let n = q.len();
         let m = model.muscles.len();
@@ -87,32 +84,19 @@ impl PathValues {
             out.lengths = muscle_lengths(model, q);
             return out;
         }
-        type D = DualSVec64<WIDTH>;
-        for start in (0..n).step_by(WIDTH) {
-            let qd: Vec<D> = q
+        for j in 0..n {
+            let qd: Vec<Dual64> = q
                 .iter()
                 .enumerate()
-                .map(|(i, &v)| {
-                    if (start..start + WIDTH).contains(&i) {
-                        D::from_re(v).derivative(i - start)
-                    } else {
-                        D::from_re(v)
-                    }
-                })
+                .map(|(i, &v)| Dual64::new(v, if i == j { 1.0 } else { 0.0 }))
                 .collect();
             let ls = muscle_lengths(model, &qd);
-            if start == 0 {
+            if j == 0 {
                 out.lengths = ls.iter().map(|l| l.re).collect();
             }
             for (k, l) in ls.iter().enumerate() {
-                let Some(eps) = l.eps.0.as_ref() else {
-                    continue;
-                };
-                for i in start..n.min(start + WIDTH) {
-                    let d = eps[i - start];
-                    out.moment_arms[k][i] = -d;
-                    out.speeds[k] += d * u[i];
-                }
+                out.moment_arms[k][j] = -l.eps;
+                out.speeds[k] += l.eps * u[j];
             }
         }
         out

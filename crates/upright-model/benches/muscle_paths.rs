@@ -1,0 +1,88 @@
+//! Time to evaluate the path length and moment arms of all nine muscles of the squat
+//! model (`squatToStand_3dof9musc.osim`: 3 degrees of freedom, a coupled patella, paths
+//! over cylinder wraps) at one pose.
+//!
+//! Run: `cargo bench -p upright-model --bench muscle_paths`.
+
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Instant;
+use upright_model::dynamics::kinematics;
+use upright_model::path::{moment_arms, muscle_lengths, PathValues};
+use upright_model::{read_file, ReadOptions};
+
+/// Best of five runs of `iters` calls of `f`, seconds per call.
+fn time(iters: u32, mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t = Instant::now();
+        for _ in 0..iters {
+            f();
+        }
+        best = best.min(t.elapsed().as_secs_f64() / f64::from(iters));
+    }
+    best
+}
+
+fn main() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/models/squatToStand_3dof9musc.osim");
+    let model = match read_file(&path, ReadOptions::default()) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("cannot load {}: {e}", path.display());
+            return;
+        }
+    };
+    // A mid-squat pose (hip, knee flexed; ankle dorsiflexed), in the model's dof order.
+    let q: Vec<f64> = model
+        .dof_names()
+        .iter()
+        .map(|n| match *n {
+            "hip_flexion_r" => -1.2,
+            "knee_angle_r" => -1.3,
+            "ankle_angle_r" => 0.3,
+            _ => 0.0,
+        })
+        .collect();
+    let u = vec![0.5; q.len()];
+    let zeros = vec![0.0; q.len()];
+    let vals = PathValues::new(&model, &q, &u);
+    let wrapped = vals.lengths.len();
+    let iters = 20_000;
+    let t_kin = time(iters, || {
+        black_box(kinematics(&model, black_box(&q), &zeros, &zeros));
+    });
+    let t_len = time(iters, || {
+        black_box(muscle_lengths(&model, black_box(&q)));
+    });
+    let t_all = time(iters, || {
+        black_box(PathValues::new(&model, black_box(&q), &u));
+    });
+    let t_generic = time(iters, || {
+        black_box(moment_arms(&model, black_box(&q)));
+    });
+    println!(
+        "muscle paths, {} ({} dof, {} muscles, {} wrap cylinders):",
+        model.name,
+        model.ndof(),
+        wrapped,
+        model.wrap_objects.len()
+    );
+    println!(
+        "  kinematics alone (f64)                       {:8.3} us",
+        t_kin * 1e6
+    );
+    println!(
+        "  9 lengths (f64)                              {:8.3} us",
+        t_len * 1e6
+    );
+    println!(
+        "  9 lengths + speeds + 27 moment arms (PathValues) {:8.3} us",
+        t_all * 1e6
+    );
+    println!(
+        "  27 moment arms, generic moment_arms::<f64>    {:8.3} us",
+        t_generic * 1e6
+    );
+}
