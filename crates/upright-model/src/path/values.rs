@@ -84,7 +84,7 @@ impl PathValues {
             out.lengths = muscle_lengths(model, q);
             return out;
         }
-        for j in 0..n {
+        for (j, &uj) in u.iter().enumerate().take(n) {
             let qd: Vec<Dual64> = q
                 .iter()
                 .enumerate()
@@ -96,7 +96,7 @@ impl PathValues {
             }
             for (k, l) in ls.iter().enumerate() {
                 out.moment_arms[k][j] = -l.eps;
-                out.speeds[k] += l.eps * u[j];
+                out.speeds[k] += l.eps * uj;
             }
         }
         out
