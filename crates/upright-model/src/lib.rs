@@ -5,6 +5,9 @@
 //! - [`osim`] reads OpenSim 4.x models into a [`Model`].
 //! - [`dynamics`] computes kinematics, inverse dynamics (recursive Newton-Euler), the
 //!   mass matrix and forward dynamics, with actuator, passive and contact forces.
+//! - [`path`] gives muscle-tendon path lengths, lengthening speeds and moment arms
+//!   (`GeometryPath` with conditional and moving points and cylinder wrapping), exact in
+//!   dual numbers.
 //! - [`report`] gives serialisable views by name: a model summary, and inverse dynamics
 //!   of states given by coordinate name.
 //!
