@@ -8,7 +8,9 @@
 //!   and wrap-object poses, closed-form shortest path with OpenSim's wrap decisions,
 //!   moment arms by central differences). OpenSim's own wrapped values are approximate
 //!   (see the script); we check that a single-wrap path is never longer than OpenSim's
-//!   (the geodesic is the shortest) and report how far OpenSim's values are.
+//!   (the geodesic is the shortest), that a two-wrap path matches the length of OpenSim's
+//!   own final path from fresh wrap-point locations, and report how far OpenSim's values
+//!   are.
 
 mod common;
 
@@ -139,6 +141,12 @@ fn compare(fixture: &str) -> Option<Worst> {
                     worst.note("OpenSim longer (1 wrap)", dl, at.clone());
                 } else {
                     worst.note("|OpenSim - ours| (2 wraps)", dl.abs(), at.clone());
+                    // OpenSim's own final path, from fresh wrap-point locations (its
+                    // getLength mixes cached ones): the same path as ours.
+                    let cp = num(&rec["current_path_length"]);
+                    let e = (cp - ours_l).abs();
+                    assert!(e <= TOL, "{at}: ours {ours_l} OpenSim's final path {cp}");
+                    worst.note("OpenSim final path (2 wraps)", e, at.clone());
                 }
                 let what = if muscle.path.wraps.len() == 1 {
                     "|moment arm - OpenSim| (1 wrap)"
