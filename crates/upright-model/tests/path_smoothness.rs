@@ -6,7 +6,7 @@ mod common;
 use num_dual::{Dual64, HyperDual64};
 use upright_model::math::Vec3;
 use upright_model::path::cylinder::{wrap_cylinder, CylinderWrap};
-use upright_model::path::{lengthening_speed, muscle_lengths, PathValues, Quadrant};
+use upright_model::path::{lengthening_speeds, moment_arms, muscle_lengths, PathValues, Quadrant};
 use upright_model::{read_file, ReadOptions, Scalar};
 
 const R: f64 = 0.05;
@@ -178,7 +178,7 @@ fn derivatives_match_central_differences() {
         let qp: Vec<f64> = q.iter().zip(&u).map(|(a, b)| a + h * b).collect();
         let qm: Vec<f64> = q.iter().zip(&u).map(|(a, b)| a - h * b).collect();
         let (lp, lm) = (muscle_lengths(&model, &qp), muscle_lengths(&model, &qm));
-        let generic = lengthening_speed(&model, &q, &u);
+        let generic = lengthening_speeds(&model, &q, &u);
         for m in 0..model.muscles.len() {
             let fd = (lp[m] - lm[m]) / (2.0 * h);
             assert!((vals.speeds[m] - fd).abs() < 1e-8);
@@ -186,4 +186,114 @@ fn derivatives_match_central_differences() {
         }
     }
     eprintln!("moment arms vs central differences: worst {worst:.2e} m");
+}
+
+/// Moment arms are generic too: in `Dual64` their derivative part is the second
+/// derivative of the length (what an exact Hessian needs), checked against central
+/// differences of the `f64` moment arms.
+#[test]
+fn moment_arm_derivatives_in_nested_duals() {
+    let Some(dir) = common::shared_models() else {
+        return;
+    };
+    let model = read_file(
+        dir.join("squatToStand_3dof9musc.osim"),
+        ReadOptions::default(),
+    )
+    .expect("loads");
+    let q = [-1.1, -0.9, 0.25];
+    let h = 1e-6;
+    let mut worst: f64 = 0.0;
+    for k in 0..q.len() {
+        let qd: Vec<Dual64> = q
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Dual64::new(v, if i == k { 1.0 } else { 0.0 }))
+            .collect();
+        let r = moment_arms(&model, &qd);
+        let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+        qp[k] += h;
+        qm[k] -= h;
+        let (rp, rm) = (moment_arms(&model, &qp), moment_arms(&model, &qm));
+        for m in 0..model.muscles.len() {
+            for j in 0..q.len() {
+                let fd = (rp[m][j] - rm[m][j]) / (2.0 * h);
+                let e = (r[m][j].eps - fd).abs();
+                assert!(
+                    e < 1e-6,
+                    "{} d r_{j} / d q_{k}: {} vs {fd}",
+                    model.muscles[m].name,
+                    r[m][j].eps
+                );
+                worst = worst.max(e);
+            }
+        }
+    }
+    eprintln!("d(moment arm)/dq vs central differences: worst {worst:.2e}");
+}
+
+/// Where, inside the squat model's coordinate ranges, a path length jumps: along 300
+/// random straight lines through the coordinate box, 2000 steps each, a change between
+/// neighbouring steps far above what the moment arms allow is a jump. The squat model's
+/// wraps switch on and off smoothly (C1) inside the ranges; this test fails if any
+/// muscle's length jumps, and prints the largest step-to-step change seen.
+#[test]
+fn squat_model_lengths_do_not_jump_in_range() {
+    let Some(dir) = common::shared_models() else {
+        return;
+    };
+    let model = read_file(
+        dir.join("squatToStand_3dof9musc.osim"),
+        ReadOptions::default(),
+    )
+    .expect("loads");
+    let ranges: Vec<[f64; 2]> = model
+        .dofs()
+        .iter()
+        .map(|&c| model.coordinates[c].range)
+        .collect();
+    let mut seed = 12345u64;
+    let mut rand = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let steps = 2000;
+    let mut worst = (0.0_f64, String::new());
+    for _ in 0..300 {
+        let a: Vec<f64> = ranges
+            .iter()
+            .map(|r| r[0] + rand() * (r[1] - r[0]))
+            .collect();
+        let b: Vec<f64> = ranges
+            .iter()
+            .map(|r| r[0] + rand() * (r[1] - r[0]))
+            .collect();
+        let at = |t: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect() };
+        let mut prev = muscle_lengths(&model, &at(0.0));
+        for s in 1..=steps {
+            let q = at(s as f64 / steps as f64);
+            let now = muscle_lengths(&model, &q);
+            let dq: f64 = a.iter().zip(&b).map(|(x, y)| (y - x).abs()).sum::<f64>() / steps as f64;
+            for (m, (l0, l1)) in prev.iter().zip(&now).enumerate() {
+                // A moment arm of 10 cm at most: a smooth change stays under 0.1 * dq.
+                let rate = (l1 - l0).abs() / dq.max(1e-12);
+                if rate > worst.0 {
+                    worst = (rate, format!("{} near q = {q:?}", model.muscles[m].name));
+                }
+                assert!(
+                    rate < 0.1,
+                    "{}: length jumps by {:.3e} m near q = {q:?}",
+                    model.muscles[m].name,
+                    (l1 - l0).abs()
+                );
+            }
+            prev = now;
+        }
+    }
+    eprintln!(
+        "largest |dL| / |dq|_1 between steps: {:.4} m ({})",
+        worst.0, worst.1
+    );
 }

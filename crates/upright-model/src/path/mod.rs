@@ -3,7 +3,7 @@
 //!
 //! - [`path_length`] evaluates one path on given [`Kinematics`](crate::dynamics::Kinematics),
 //!   generic over the scalar, so dual numbers carry exact derivatives through it.
-//! - [`muscle_lengths`], [`moment_arms`], [`lengthening_speed`] and [`PathValues`] are the
+//! - [`muscle_lengths`], [`moment_arms`], [`lengthening_speeds`] and [`PathValues`] are the
 //!   entry points by generalised coordinates (coupled coordinates follow their couplers, so
 //!   moment arms are total derivatives).
 //! - [`cylinder`] holds the geodesic over a `WrapCylinder`.
@@ -18,7 +18,7 @@ mod values;
 
 pub use evaluate::path_length;
 pub use quadrant::Quadrant;
-pub use values::{lengthening_speed, moment_arms, muscle_lengths, PathValues};
+pub use values::{lengthening_speeds, moment_arms, muscle_lengths, PathValues};
 
 use crate::function::Function;
 use crate::math::{Transform, Vec3};

@@ -29,7 +29,7 @@ pub fn muscle_lengths<S: Scalar>(model: &Model, q: &[S]) -> Vec<S> {
 }
 
 /// Lengthening speed (m/s) of every muscle's path at coordinates `q` and speeds `u`.
-pub fn lengthening_speed<S: Scalar>(model: &Model, q: &[S], u: &[S]) -> Vec<S> {
+pub fn lengthening_speeds<S: Scalar>(model: &Model, q: &[S], u: &[S]) -> Vec<S> {
     let qd: Vec<Dual<S>> = q.iter().zip(u).map(|(&q, &u)| Dual::new(q, u)).collect();
     muscle_lengths(model, &qd)
         .into_iter()
