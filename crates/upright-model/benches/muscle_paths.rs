@@ -4,6 +4,7 @@
 //!
 //! Run: `cargo bench -p upright-model --bench muscle_paths`.
 
+use num_dual::Dual64;
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -53,6 +54,14 @@ fn main() {
     let t_kin = time(iters, || {
         black_box(kinematics(&model, black_box(&q), &zeros, &zeros));
     });
+    let qd: Vec<Dual64> = q.iter().map(|&v| Dual64::new(v, 1.0)).collect();
+    let zd = vec![Dual64::from(0.0); q.len()];
+    let t_kin_dual = time(iters, || {
+        black_box(kinematics(&model, black_box(&qd), &zd, &zd));
+    });
+    let t_len_dual = time(iters, || {
+        black_box(muscle_lengths(&model, black_box(&qd)));
+    });
     let t_len = time(iters, || {
         black_box(muscle_lengths(&model, black_box(&q)));
     });
@@ -69,20 +78,14 @@ fn main() {
         wrapped,
         model.wrap_objects.len()
     );
-    println!(
-        "  kinematics alone (f64)                       {:8.3} us",
-        t_kin * 1e6
-    );
-    println!(
-        "  9 lengths (f64)                              {:8.3} us",
-        t_len * 1e6
-    );
-    println!(
-        "  9 lengths + speeds + 27 moment arms (PathValues) {:8.3} us",
-        t_all * 1e6
-    );
-    println!(
-        "  27 moment arms, generic moment_arms::<f64>    {:8.3} us",
-        t_generic * 1e6
-    );
+    for (what, t) in [
+        ("kinematics alone (f64)", t_kin),
+        ("kinematics alone (Dual64)", t_kin_dual),
+        ("9 lengths (f64)", t_len),
+        ("9 lengths (Dual64, one direction)", t_len_dual),
+        ("9 lengths + speeds + 27 moment arms (PathValues)", t_all),
+        ("27 moment arms, generic moment_arms::<f64>", t_generic),
+    ] {
+        println!("  {what:<50} {:8.3} us", t * 1e6);
+    }
 }
