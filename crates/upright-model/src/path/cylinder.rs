@@ -25,7 +25,9 @@
 //!   segment wraps if its straight line crosses the cylinder, or if the ends lie on both
 //!   sides of the dividing plane and the line passes on the forbidden side; when neither
 //!   end is on the allowed side it always wraps;
-//! - no wrap if both tangent points lie beyond the cylinder's ends (`|z| > length / 2`).
+//! - no wrap if both tangent points lie beyond the cylinder's ends (`|z| > length / 2`;
+//!   tested on the exact heights, OpenSim tests its approximate ones, so right at a
+//!   cylinder's end the two can disagree).
 //!
 //! # Smoothness
 //! Within one decision branch every quantity is a smooth function of the end points.
