@@ -1,9 +1,10 @@
-//! Truncated and mutated copies of real models never make the reader (or the dynamics
-//! on whatever it accepts) panic.
+//! Truncated and mutated copies of real models never make the reader (or the dynamics and
+//! muscle paths on whatever it accepts) panic.
 
 mod common;
 
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use upright_model::path::PathValues;
 use upright_model::{parse_str, ReadOptions};
 
 /// A small deterministic generator (xorshift64*), so failures reproduce.
@@ -36,6 +37,8 @@ fn exercise(text: &str) -> bool {
             let q = m.default_q();
             let z = vec![0.0; m.ndof()];
             let _ = inverse_dynamics(&m, &q, &z, &z, None, ForceSet::default());
+            // Muscle paths (points, wraps, ranges) on whatever was accepted.
+            let _ = PathValues::new(&m, &q, &z);
         }
     }
     accepted
