@@ -5,7 +5,8 @@ Usage (from the repository root, OpenSim 4.6 from PyPI in .venv-ref, see README.
 
     .venv-ref/bin/python tools/opensim-reference/make_path_fixtures.py
 
-For both shared models it draws 60 random poses (seeded) with every independent
+For both shared models, and the synthetic tests/fixtures/paths_verification.osim, it
+draws 60 random poses (seeded) with every independent
 coordinate uniform in its range and each coupled coordinate set from its coupler
 function, realizes position, and records for every muscle:
 
@@ -30,6 +31,12 @@ with two wraps alternates them until the length settles. Its moment arms are cen
 differences (h = 1e-6) of that length, with the coupled coordinate following its coupler.
 `current_path_length` is the length of OpenSim's own final current path (segments from
 the wrap points' fresh locations, plus its arc lengths), for reference.
+
+For muscles with a MovingPathPoint it records `fd_moment_arms`, central differences of
+OpenSim's own `getLength`: `computeMomentArm` adds the moving point's own motion
+(`GeometryPath::addInEquivalentForces`) with its derivative expressed in ground through
+the body's rotation, leaving out the rotation of the point's offset frame in the body, so
+on a rotated offset frame it is not the derivative of OpenSim's length.
 
 Output: crates/upright-model/tests/fixtures/paths_<model>.json.
 """
@@ -283,6 +290,11 @@ def current_path_length(state, muscle):
     return out, wraps
 
 
+def has_moving_point(muscle):
+    pps = osim.GeometryPath.safeDownCast(muscle.getPath()).getPathPointSet()
+    return any(pps.get(i).getConcreteClassName() == "MovingPathPoint" for i in range(pps.getSize()))
+
+
 def couplers_of(model):
     out = []
     cs = model.getConstraintSet()
@@ -320,6 +332,7 @@ def sample(label, path, rng):
                 muscles.append(osim.Muscle.safeDownCast(c))
     ref = Reference(model)
     wrapped = [m for m in muscles if osim.GeometryPath.safeDownCast(m.getPath()).getWrapSet().getSize() > 0]
+    moving = [m for m in muscles if has_moving_point(m)]
     poses = []
     for _ in range(N_POSES):
         values = {}
@@ -341,18 +354,24 @@ def sample(label, path, rng):
             rec = entry["muscles"][m.getName()]
             rec["current_path_length"], rec["wraps_active"] = current_path_length(state, m)
             rec["geodesic_length"] = ref.length(state, m)
-        # Central differences of the reference, one coordinate at a time.
+        # Central differences of the reference, and of OpenSim's own length for paths
+        # with moving points, one coordinate at a time.
         for n in independent:
-            lengths = {}
+            lengths, own = {}, {}
             for sgn in (1, -1):
                 v = dict(values)
                 v[n] += sgn * FD_STEP
                 set_pose(model, state, coords, couplers, v)
                 lengths[sgn] = {m.getName(): ref.length(state, m) for m in wrapped}
+                own[sgn] = {m.getName(): m.getLength(state) for m in moving}
             for m in wrapped:
                 rec = entry["muscles"][m.getName()]
                 rec.setdefault("geodesic_moment_arms", {})[n] = -(
                     lengths[1][m.getName()] - lengths[-1][m.getName()]) / (2 * FD_STEP)
+            for m in moving:
+                rec = entry["muscles"][m.getName()]
+                rec.setdefault("fd_moment_arms", {})[n] = -(
+                    own[1][m.getName()] - own[-1][m.getName()]) / (2 * FD_STEP)
         set_pose(model, state, coords, couplers, values)
         poses.append(entry)
     return {
@@ -366,7 +385,8 @@ def sample(label, path, rng):
         "independent coordinate; geodesic_*: exact shortest path over the wrap cylinders on "
         "OpenSim's kinematics (see make_path_fixtures.py), moment arms by central "
         "differences; current_path_length: OpenSim's final current path from fresh "
-        "locations; wraps_active: wraps on OpenSim's current path.",
+        "locations; wraps_active: wraps on OpenSim's current path; fd_moment_arms: central "
+        "differences of getLength (muscles with moving points).",
         "poses": poses,
     }
 
@@ -374,8 +394,12 @@ def sample(label, path, rng):
 def main():
     osim.Logger.setLevelString("error")
     rng = random.Random(SEED)
-    for label in ("2D_gait", "squatToStand_3dof9musc"):
-        path = os.path.join(SHARED, label + ".osim")
+    models = [(label, os.path.join(SHARED, label + ".osim"))
+              for label in ("2D_gait", "squatToStand_3dof9musc")]
+    # Synthetic: moving and conditional points on rotated offset frames, a wrap range,
+    # +x / -x / all quadrants on cylinders at 3-D angles, two wraps on one path.
+    models.append(("verification", os.path.join(OUT, "paths_verification.osim")))
+    for label, path in models:
         data = sample(label, path, rng)
         out = os.path.join(OUT, "paths_" + label + ".json")
         with open(out, "w") as fh:

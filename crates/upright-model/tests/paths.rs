@@ -3,7 +3,9 @@
 //!
 //! Every comparison is absolute, 1e-6 m (moment arms about rotational coordinates in m):
 //! - a muscle whose path has no `PathWrap`, or whose wraps OpenSim left off the path at
-//!   that pose: our length and moment arms against `getLength` and `computeMomentArm`;
+//!   that pose: our length and moment arms against `getLength` and `computeMomentArm`
+//!   (with a moving point on a rotated offset frame, where `computeMomentArm` is not the
+//!   derivative of OpenSim's own length, against central differences of `getLength`);
 //! - a muscle with wraps: against the fixture's exact-geodesic reference (OpenSim's body
 //!   and wrap-object poses, closed-form shortest path with OpenSim's wrap decisions,
 //!   moment arms by central differences). OpenSim's own wrapped values are approximate
@@ -16,7 +18,7 @@ mod common;
 
 use serde_json::Value;
 use std::path::Path;
-use upright_model::path::{moment_arms, PathValues};
+use upright_model::path::{moment_arms, PathPointKind, PathValues};
 use upright_model::{read_file, Model, ReadOptions};
 
 const TOL: f64 = 1e-6;
@@ -59,6 +61,15 @@ fn load(fixture: &str) -> Option<(Model, Value)> {
 
 fn num(v: &Value) -> f64 {
     v.as_f64().expect("number")
+}
+
+/// True if the muscle's path has a `MovingPathPoint` on a frame rotated in its body.
+fn moving_on_rotated_frame(muscle: &upright_model::muscle::Muscle) -> bool {
+    muscle
+        .path
+        .points
+        .iter()
+        .any(|p| matches!(&p.kind, PathPointKind::Moving { frame, .. } if !frame.r.is_identity()))
 }
 
 fn compare(fixture: &str) -> Option<Worst> {
@@ -106,15 +117,36 @@ fn compare(fixture: &str) -> Option<Worst> {
                 let e = (ours_l - os_l).abs();
                 assert!(e <= TOL, "{at}: length ours {ours_l} OpenSim {os_l}");
                 worst.note("length vs OpenSim", e, at.clone());
+                // OpenSim's computeMomentArm is not the derivative of its own length for
+                // a moving point on a rotated offset frame (see the script): there the
+                // reference is central differences of OpenSim's length.
+                let rotated = moving_on_rotated_frame(muscle);
                 for (i, n) in dofs.iter().enumerate() {
-                    let e = (vals.moment_arms[m][i] - os_r[i]).abs();
+                    let ours = vals.moment_arms[m][i];
+                    if rotated {
+                        let fd = num(&rec["fd_moment_arms"][*n]);
+                        let e = (ours - fd).abs();
+                        assert!(e <= TOL, "{at}: moment arm about {n}: ours {ours} FD {fd}");
+                        worst.note("moment arm vs OpenSim length FD", e, at.clone());
+                        let off = (ours - os_r[i]).abs();
+                        worst.note("|moment arm - computeMomentArm| rot.", off, at.clone());
+                        continue;
+                    }
+                    let e = (ours - os_r[i]).abs();
                     assert!(
                         e <= TOL,
-                        "{at}: moment arm about {n}: ours {} OpenSim {}",
-                        vals.moment_arms[m][i],
+                        "{at}: moment arm about {n}: ours {ours} OpenSim {}",
                         os_r[i]
                     );
                     worst.note("moment arm vs OpenSim", e, at.clone());
+                    if let Some(fd) = rec["fd_moment_arms"][*n].as_f64() {
+                        // Unrotated moving points: computeMomentArm and differences agree.
+                        worst.note(
+                            "moment arm vs OpenSim length FD",
+                            (ours - fd).abs(),
+                            at.clone(),
+                        );
+                    }
                 }
             }
             if has_wraps {
@@ -179,4 +211,11 @@ fn gait_2d_paths_match_opensim() {
 fn squat_to_stand_paths_match_opensim() {
     // Cylinder wraps, a patella moved by a coupled coordinate, a SimmSpline knee.
     compare("paths_squatToStand_3dof9musc.json");
+}
+
+#[test]
+fn verification_model_paths_match_opensim() {
+    // Synthetic: moving and conditional points on rotated offset frames, a wrap range,
+    // +x / -x / all quadrants on cylinders at 3-D angles, two wraps on one path.
+    compare("paths_verification.json");
 }
