@@ -71,6 +71,14 @@ fn the_template_is_valid_and_wraps() {
     // Straight 0.4 m; wrapped over half the drum it is longer.
     assert!(l > 0.4 + 1e-3, "{l}");
     assert_eq!(m.muscles[0].path.wraps[0].range, [0, 1]);
+    // An inactive wrap object leaves the path straight.
+    let text = model("all", "drum", "-1 -1", "").replace(
+        "<WrapCylinder name=\"drum\">",
+        "<WrapCylinder name=\"drum\"><active>false</active>",
+    );
+    let m = parse(&text).expect("valid");
+    let straight: f64 = muscle_lengths(&m, &[0.0])[0];
+    assert!((straight - 0.4).abs() < 1e-12, "{straight}");
 }
 
 #[test]
