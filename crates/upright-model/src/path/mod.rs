@@ -10,6 +10,52 @@
 //!
 //! Conventions follow OpenSim: the moment arm about a coordinate is `-dL/dq` (a muscle
 //! that shortens as the coordinate grows has a positive moment arm about it).
+//!
+//! # Smoothness
+//! Where a path starts or stops touching a cylinder the length is C1 (its second
+//! derivative jumps by a finite amount); a `ConditionalPathPoint` switching in or out, and
+//! OpenSim's switch from "no wrap" to "wrap round the allowed side" of a constrained
+//! quadrant, make the length jump, as they do in OpenSim. Nothing is smoothed, so the
+//! values are OpenSim's geometry; see [`cylinder`] for details.
+//!
+//! ```
+//! use upright_model::path::PathValues;
+//! use upright_model::{parse_str, ReadOptions};
+//!
+//! // A rope from the ground over a drum (radius 5 cm) on a pinned link.
+//! let osim = r#"<OpenSimDocument Version="40000"><Model name="drum">
+//!   <Ground name="ground"/>
+//!   <BodySet><objects><Body name="link">
+//!     <mass>1</mass><mass_center>0 0 0</mass_center><inertia>1 1 1 0 0 0</inertia>
+//!     <WrapObjectSet><objects><WrapCylinder name="drum">
+//!       <radius>0.05</radius><length>0.2</length><quadrant>all</quadrant>
+//!     </WrapCylinder></objects></WrapObjectSet>
+//!   </Body></objects></BodySet>
+//!   <JointSet><objects><PinJoint name="pin">
+//!     <socket_parent_frame>/ground</socket_parent_frame>
+//!     <socket_child_frame>/bodyset/link</socket_child_frame>
+//!     <coordinates><Coordinate name="theta"/></coordinates>
+//!   </PinJoint></objects></JointSet>
+//!   <ForceSet><objects><Thelen2003Muscle name="rope"><GeometryPath>
+//!     <PathPointSet><objects>
+//!       <PathPoint name="a"><socket_parent_frame>/ground</socket_parent_frame>
+//!         <location>0.2 0.01 0</location></PathPoint>
+//!       <PathPoint name="b"><socket_parent_frame>/bodyset/link</socket_parent_frame>
+//!         <location>-0.2 0.01 0</location></PathPoint>
+//!     </objects></PathPointSet>
+//!     <PathWrapSet><objects><PathWrap name="w"><wrap_object>drum</wrap_object>
+//!     </PathWrap></objects></PathWrapSet>
+//!   </GeometryPath></Thelen2003Muscle></objects></ForceSet>
+//! </Model></OpenSimDocument>"#;
+//! let model = parse_str(osim, "drum.osim", ReadOptions::default())?;
+//! let v = PathValues::new(&model, &[0.0], &[1.0]);
+//! // Over the drum it is longer than the 0.4 m straight line...
+//! assert!(v.lengths[0] > 0.4);
+//! // ...and turning the link (the drum turns with it) moves the far end.
+//! assert!(v.moment_arms[0][0].abs() > 0.01);
+//! assert_eq!(v.speeds[0], -v.moment_arms[0][0]);
+//! # Ok::<(), upright_model::ModelError>(())
+//! ```
 
 pub mod cylinder;
 mod evaluate;
