@@ -11,6 +11,8 @@ coordinate uniform in its range and each coupled coordinate set from its coupler
 function, realizes position, and records for every muscle:
 
 - `length`: `muscle.getLength(state)`;
+- `speed`: `muscle.getLengtheningSpeed(state)` at random speeds `u` (uniform in [-2, 2],
+  the coupled coordinate's speed by the chain rule);
 - `moment_arms`: `muscle.computeMomentArm(state, coordinate)` about every independent
   coordinate (OpenSim's MomentArmSolver: forces of a unit tension along the current path,
   mapped to mobility forces, with the coupler's speed coupling);
@@ -317,6 +319,17 @@ def set_pose(model, state, coords, couplers, values):
     return full
 
 
+def set_speeds(model, state, coords, couplers, full, speeds):
+    """Independent speeds as given, coupled ones by the chain rule; realize velocity."""
+    u = dict(speeds)
+    for ind, dep, f, scale in couplers:
+        d1 = f.calcDerivative(osim.StdVectorInt([0]), osim.Vector(1, full[ind]))
+        u[dep] = scale * d1 * u[ind]
+    for name, v in u.items():
+        coords[name].setSpeedValue(state, v)
+    model.realizeVelocity(state)
+
+
 def sample(label, path, rng):
     model = osim.Model(path)
     state = model.initSystem()
@@ -342,11 +355,15 @@ def sample(label, path, rng):
             if n.endswith("_tx") or n.endswith("_ty"):
                 lo, hi = max(lo, -1.0), min(hi, 1.0)
             values[n] = rng.uniform(lo, hi)
+        speeds = {n: rng.uniform(-2.0, 2.0) for n in independent}
         full = set_pose(model, state, coords, couplers, values)
-        entry = {"q": values, "coupled": {d: full[d] for d in dependent}, "muscles": {}}
+        set_speeds(model, state, coords, couplers, full, speeds)
+        entry = {"q": values, "u": speeds, "coupled": {d: full[d] for d in dependent},
+                 "muscles": {}}
         for m in muscles:
             rec = {
                 "length": m.getLength(state),
+                "speed": m.getLengtheningSpeed(state),
                 "moment_arms": {n: m.computeMomentArm(state, coords[n]) for n in independent},
             }
             entry["muscles"][m.getName()] = rec
@@ -381,7 +398,7 @@ def sample(label, path, rng):
         "seed": SEED,
         "fd_step": FD_STEP,
         "independent_coordinates": independent,
-        "notes": "length: Muscle.getLength; moment_arms: Muscle.computeMomentArm about each "
+        "notes": "length: Muscle.getLength; speed: Muscle.getLengtheningSpeed at speeds u; moment_arms: Muscle.computeMomentArm about each "
         "independent coordinate; geodesic_*: exact shortest path over the wrap cylinders on "
         "OpenSim's kinematics (see make_path_fixtures.py), moment arms by central "
         "differences; current_path_length: OpenSim's final current path from fresh "

@@ -88,7 +88,7 @@ fn compare(fixture: &str) -> Option<Worst> {
     let (mut straight, mut wrapped) = (0, 0);
     for (k, pose) in poses.iter().enumerate() {
         let q: Vec<f64> = dofs.iter().map(|n| num(&pose["q"][*n])).collect();
-        let u: Vec<f64> = (0..q.len()).map(|i| 0.3 * (i as f64 + 1.0).sin()).collect();
+        let u: Vec<f64> = dofs.iter().map(|n| num(&pose["u"][*n])).collect();
         let vals = PathValues::new(&model, &q, &u);
         if k == 0 {
             // The generic (Dual<S>) moment arms agree with the chunked f64 evaluation.
@@ -112,11 +112,25 @@ fn compare(fixture: &str) -> Option<Worst> {
             let os_r: Vec<f64> = dofs.iter().map(|n| num(&rec["moment_arms"][*n])).collect();
             let has_wraps = !muscle.path.wraps.is_empty();
             let os_wrapped = has_wraps && rec["wraps_active"].as_u64().expect("wraps") > 0;
+            let os_v = num(&rec["speed"]);
+            let dot = |r: &Value| -> f64 {
+                -dofs
+                    .iter()
+                    .zip(&u)
+                    .map(|(n, ui)| num(&r[*n]) * ui)
+                    .sum::<f64>()
+            };
             if !os_wrapped {
                 straight += 1;
                 let e = (ours_l - os_l).abs();
                 assert!(e <= TOL, "{at}: length ours {ours_l} OpenSim {os_l}");
                 worst.note("length vs OpenSim", e, at.clone());
+                // Speeds against getLengtheningSpeed, moving points on rotated frames
+                // included (OpenSim's point velocities are right there).
+                let ours_v = vals.speeds[m];
+                let e = (ours_v - os_v).abs();
+                assert!(e <= TOL, "{at}: speed ours {ours_v} OpenSim {os_v}");
+                worst.note("speed vs OpenSim (m/s)", e, at.clone());
                 // OpenSim's computeMomentArm is not the derivative of its own length for
                 // a moving point on a rotated offset frame (see the script): there the
                 // reference is central differences of OpenSim's length.
@@ -165,8 +179,23 @@ fn compare(fixture: &str) -> Option<Worst> {
                     worst.note("moment arm vs geodesic ref", e, at.clone());
                 }
             }
+            if has_wraps {
+                let g_v = dot(&rec["geodesic_moment_arms"]);
+                let e = (vals.speeds[m] - g_v).abs();
+                assert!(
+                    e <= TOL,
+                    "{at}: speed ours {} geodesic {g_v}",
+                    vals.speeds[m]
+                );
+                worst.note("speed vs geodesic ref (m/s)", e, at.clone());
+            }
             if os_wrapped {
                 wrapped += 1;
+                worst.note(
+                    "|speed - OpenSim| wrapped (m/s)",
+                    (vals.speeds[m] - os_v).abs(),
+                    at.clone(),
+                );
                 let dl = os_l - ours_l;
                 if muscle.path.wraps.len() == 1 {
                     assert!(dl >= -1e-9, "{at}: shorter than the shortest path");
