@@ -119,6 +119,13 @@ fn total<S: Scalar>(nodes: &[Node<S>]) -> S {
 ///
 /// Generic over the scalar: with dual numbers seeded on the generalised coordinates, the
 /// derivative part is `dL/dq`, exact, through couplers, moving points and wraps.
+///
+/// Wraps over shapes other than cylinders are ignored (the reader refuses them).
+///
+/// # Panics
+/// If the path names points, coordinates or wrap objects the model does not have, or its
+/// wrap ranges run past its points: the reader guarantees all of these, so this concerns
+/// only paths built or edited by hand.
 pub fn path_length<S: Scalar>(model: &Model, path: &GeometryPath, kin: &Kinematics<S>) -> S {
     let q = &kin.state.q;
     let active: Vec<bool> = path.points.iter().map(|p| is_active(p, q)).collect();
