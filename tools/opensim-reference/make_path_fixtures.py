@@ -32,7 +32,11 @@ of which segment wraps and on which side (WrapCylinder::wrapLine, quadrant rules
 with two wraps alternates them until the length settles. Its moment arms are central
 differences (h = 1e-6) of that length, with the coupled coordinate following its coupler.
 `current_path_length` is the length of OpenSim's own final current path (segments from
-the wrap points' fresh locations, plus its arc lengths), for reference.
+the wrap points' fresh locations, plus its arc lengths), for reference. `same_wraps` says
+whether the reference put the same wraps on the path, in the same order, as OpenSim did,
+and `tangent_xy_error` is the largest distance (m) between its tangent points and
+OpenSim's seen along the cylinder axis, where OpenSim places them exactly too (with two
+wraps, OpenSim's stop after its last pass moves them slightly).
 
 For muscles with a MovingPathPoint it records `fd_moment_arms`, central differences of
 OpenSim's own `getLength`: `computeMomentArm` adds the moving point's own motion
@@ -197,6 +201,8 @@ class Reference:
                 nodes.append([vec(g), "point", i, 0.0])
         pws = path.getWrapSet()
         n = pws.getSize()
+        self.names = [pws.get(i).get_wrap_object() for i in range(n)]
+        self.nodes = nodes
         order = list(range(n))
         last = float("inf")
         for k in range(1 if n < 2 else 50):
@@ -205,9 +211,11 @@ class Reference:
                 w = order[slot]
                 nodes = [nd for nd in nodes if not (nd[1] != "point" and nd[2] == w)]
                 ok = self.wrap_one(state, pws.get(w), w, active, nodes, tried, slot)
+                self.nodes = nodes
                 if not ok:
                     return self.total(nodes)
             total = self.total(nodes)
+            self.nodes = nodes
             if abs(total - last) < 1e-12:
                 break
             last = total
@@ -297,6 +305,38 @@ def has_moving_point(muscle):
     return any(pps.get(i).getConcreteClassName() == "MovingPathPoint" for i in range(pps.getSize()))
 
 
+def wrap_frame(state, wo):
+    x = wo.getFrame().getTransformInGround(state)
+    r_gb, p_gb = rot(x), vec(x.p())
+    r_gw = r_gb @ body_xyz([wo.get_xyz_body_rotation().get(i) for i in range(3)])
+    return r_gw, p_gb + r_gb @ vec(wo.get_translation())
+
+
+def tangent_check(state, muscle, ref):
+    """Compare the reference's tangent points with OpenSim's: the same wraps in the same
+    order (the wrap decisions agree), and the largest distance between corresponding
+    tangent points seen along the cylinder axis (both place them exactly there; only
+    their heights differ)."""
+    cp = osim.GeometryPath.safeDownCast(muscle.getPath()).getCurrentPath(state)
+    theirs = []
+    for j in range(cp.getSize()):
+        p = cp.get(j)
+        w = osim.PathWrapPoint.safeDownCast(p)
+        if w is None:
+            continue
+        x = p.getParentFrame().getTransformInGround(state)
+        theirs.append((w.getWrapObject().getName(), rot(x) @ vec(p.getLocation(state)) + vec(x.p())))
+    ours = [(ref.names[nd[2]], nd[0]) for nd in ref.nodes if nd[1] != "point"]
+    if [a for a, _ in theirs] != [a for a, _ in ours]:
+        return False, None
+    err = 0.0
+    for (name, a), (_, b) in zip(theirs, ours):
+        r_gw, p_gw = wrap_frame(state, ref.wraps[name])
+        d = r_gw.T @ (a - b)
+        err = max(err, math.hypot(d[0], d[1]))
+    return True, err
+
+
 def couplers_of(model):
     out = []
     cs = model.getConstraintSet()
@@ -371,6 +411,7 @@ def sample(label, path, rng):
             rec = entry["muscles"][m.getName()]
             rec["current_path_length"], rec["wraps_active"] = current_path_length(state, m)
             rec["geodesic_length"] = ref.length(state, m)
+            rec["same_wraps"], rec["tangent_xy_error"] = tangent_check(state, m, ref)
         # Central differences of the reference, and of OpenSim's own length for paths
         # with moving points, one coordinate at a time.
         for n in independent:
@@ -403,7 +444,8 @@ def sample(label, path, rng):
         "OpenSim's kinematics (see make_path_fixtures.py), moment arms by central "
         "differences; current_path_length: OpenSim's final current path from fresh "
         "locations; wraps_active: wraps on OpenSim's current path; fd_moment_arms: central "
-        "differences of getLength (muscles with moving points).",
+        "differences of getLength (muscles with moving points); same_wraps, "
+        "tangent_xy_error: the reference's wraps and tangent points against OpenSim's.",
         "poses": poses,
     }
 

@@ -8,7 +8,9 @@
 //!   derivative of OpenSim's own length, against central differences of `getLength`);
 //! - a muscle with wraps: against the fixture's exact-geodesic reference (OpenSim's body
 //!   and wrap-object poses, closed-form shortest path with OpenSim's wrap decisions,
-//!   moment arms by central differences). OpenSim's own wrapped values are approximate
+//!   moment arms by central differences), after checking that the reference wrapped the
+//!   same objects in the same order as OpenSim and (one wrap) put the tangent points
+//!   where OpenSim does seen along the cylinder axis, where OpenSim is exact. OpenSim's own wrapped values are approximate
 //!   (see the script); we check that a single-wrap path is never longer than OpenSim's
 //!   (the geodesic is the shortest), that a two-wrap path matches the length of OpenSim's
 //!   own final path from fresh wrap-point locations, and report how far OpenSim's values
@@ -164,6 +166,15 @@ fn compare(fixture: &str) -> Option<Worst> {
                 }
             }
             if has_wraps {
+                // The reference's wraps are OpenSim's: the same wraps in the same order,
+                // and (with one wrap) the same tangent points seen along the axis.
+                assert_eq!(rec["same_wraps"].as_bool(), Some(true), "{at}: other wraps");
+                if let Some(e) = rec["tangent_xy_error"].as_f64() {
+                    if muscle.path.wraps.len() == 1 {
+                        assert!(e <= 1e-12, "{at}: tangent points {e:e} from OpenSim's");
+                        worst.note("ref tangent points vs OpenSim", e, at.clone());
+                    }
+                }
                 let g_l = num(&rec["geodesic_length"]);
                 let e = (ours_l - g_l).abs();
                 assert!(e <= TOL, "{at}: length ours {ours_l} geodesic {g_l}");
