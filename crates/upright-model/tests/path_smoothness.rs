@@ -211,6 +211,16 @@ fn moment_arm_derivatives_in_nested_duals() {
             .map(|(i, &v)| Dual64::new(v, if i == k { 1.0 } else { 0.0 }))
             .collect();
         let r = moment_arms(&model, &qd);
+        // PathValues in the same dual scalar: the same moment arms, and lengths whose
+        // derivative is minus the moment arm.
+        let ud = vec![Dual64::from(0.0); q.len()];
+        let pv = PathValues::new(&model, &qd, &ud);
+        for ((len, row), r_row) in pv.lengths.iter().zip(&pv.moment_arms).zip(&r) {
+            assert!((len.eps + row[k].re).abs() < 1e-12);
+            for (a, b) in row.iter().zip(r_row) {
+                assert!((a.eps - b.eps).abs() < 1e-12);
+            }
+        }
         let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
         qp[k] += h;
         qm[k] -= h;

@@ -48,7 +48,7 @@
 //!   </GeometryPath></Thelen2003Muscle></objects></ForceSet>
 //! </Model></OpenSimDocument>"#;
 //! let model = parse_str(osim, "drum.osim", ReadOptions::default())?;
-//! let v = PathValues::new(&model, &[0.0], &[1.0]);
+//! let v = PathValues::new(&model, &[0.0_f64], &[1.0]);
 //! // Over the drum it is longer than the 0.4 m straight line...
 //! assert!(v.lengths[0] > 0.4);
 //! // ...and turning the link (the drum turns with it) moves the far end.

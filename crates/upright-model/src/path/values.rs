@@ -10,7 +10,7 @@
 use super::path_length;
 use crate::dynamics::kinematics;
 use crate::model::Model;
-use num_dual::{Dual, Dual64};
+use num_dual::Dual;
 use upright_scalar::Scalar;
 
 /// Path length (m) of every muscle (order of [`Model::muscles`]) at the generalised
@@ -41,7 +41,8 @@ pub fn lengthening_speeds<S: Scalar>(model: &Model, q: &[S], u: &[S]) -> Vec<S> 
 /// about every generalised coordinate: `out[muscle][dof] = -dL/dq[dof]`.
 ///
 /// Generic over the scalar (each direction is one pass in `Dual<S>`), so the moment arms
-/// themselves can carry derivatives; [`PathValues`] is the faster `f64` evaluation.
+/// themselves can carry derivatives; [`PathValues`] gives them with lengths and speeds
+/// from the same passes.
 pub fn moment_arms<S: Scalar>(model: &Model, q: &[S]) -> Vec<Vec<S>> {
     let n = q.len();
     let mut out = vec![vec![S::zero(); n]; model.muscles.len()];
@@ -58,37 +59,40 @@ pub fn moment_arms<S: Scalar>(model: &Model, q: &[S]) -> Vec<Vec<S>> {
     out
 }
 
-/// Every muscle's path length, lengthening speed and moment arms at one state, in `f64`.
+/// Every muscle's path length, lengthening speed and moment arms at one state, in any
+/// scalar (`f64` for simulation; dual numbers when the optimal-control layer needs their
+/// derivatives too).
 #[derive(Clone, Debug, PartialEq)]
-pub struct PathValues {
+pub struct PathValues<S = f64> {
     /// Path lengths (m), order of [`Model::muscles`].
-    pub lengths: Vec<f64>,
+    pub lengths: Vec<S>,
     /// Lengthening speeds (m/s).
-    pub speeds: Vec<f64>,
+    pub speeds: Vec<S>,
     /// Moment arms, `[muscle][dof]` (m about rotational coordinates): `-dL/dq`.
-    pub moment_arms: Vec<Vec<f64>>,
+    pub moment_arms: Vec<Vec<S>>,
 }
 
-impl PathValues {
+impl<S: Scalar> PathValues<S> {
     /// Evaluate at generalised coordinates `q` and speeds `u` ([`Model::ndof`] each): one
-    /// pass in `Dual64` per coordinate (on the squat model this beat wider vector duals).
-    pub fn new(model: &Model, q: &[f64], u: &[f64]) -> Self {
+    /// pass in `Dual<S>` per coordinate (on the squat model this beat one pass in wider
+    /// vector duals), which gives the lengths, moment arms and speeds together.
+    pub fn new(model: &Model, q: &[S], u: &[S]) -> Self {
         let n = q.len();
         let m = model.muscles.len();
         let mut out = PathValues {
             lengths: Vec::new(),
-            speeds: vec![0.0; m],
-            moment_arms: vec![vec![0.0; n]; m],
+            speeds: vec![S::zero(); m],
+            moment_arms: vec![vec![S::zero(); n]; m],
         };
         if n == 0 {
             out.lengths = muscle_lengths(model, q);
             return out;
         }
         for (j, &uj) in u.iter().enumerate().take(n) {
-            let qd: Vec<Dual64> = q
+            let qd: Vec<Dual<S>> = q
                 .iter()
                 .enumerate()
-                .map(|(i, &v)| Dual64::new(v, if i == j { 1.0 } else { 0.0 }))
+                .map(|(i, &v)| Dual::new(v, if i == j { S::one() } else { S::zero() }))
                 .collect();
             let ls = muscle_lengths(model, &qd);
             if j == 0 {
