@@ -8,6 +8,9 @@
 //! - [`muscle`] holds muscles as read and the De Groote-Fregly 2016 muscle model
 //!   (activation dynamics; rigid, explicit and implicit tendons), with `Millard2012` and
 //!   `Thelen2003` muscles converted as Moco's `replaceMuscles` does.
+//! - [`path`] gives muscle-tendon path lengths, lengthening speeds and moment arms
+//!   (`GeometryPath` with conditional and moving points and cylinder wrapping), exact in
+//!   dual numbers.
 //! - [`report`] gives serialisable views by name: a model summary, and inverse dynamics
 //!   of states given by coordinate name.
 //!

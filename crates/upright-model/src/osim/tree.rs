@@ -28,7 +28,7 @@ pub(crate) struct Lookup<'t, 'a, 'input> {
     coordinates: Vec<(String, bool)>,
     spheres: Vec<String>,
     half_spaces: Vec<String>,
-    wraps: Vec<String>,
+    wraps: Vec<(String, &'static str)>,
 }
 
 fn last_segment(path: &str) -> &str {
@@ -68,13 +68,31 @@ impl Lookup<'_, '_, '_> {
             .ok_or_else(|| ctx.not_found(n, "contact half-space", path))
     }
 
-    /// Wrap object index by name.
-    pub fn wrap(&self, ctx: &Ctx, n: Node, path: &str) -> Result<usize> {
+    /// Wrap object index by name, and its class (`WrapCylinder`, ...).
+    pub fn wrap(&self, ctx: &Ctx, n: Node, path: &str) -> Result<(usize, &'static str)> {
         let name = last_segment(path);
         self.wraps
             .iter()
-            .position(|s| s == name)
-            .ok_or_else(|| ctx.not_found(n, "wrap object", path))
+            .position(|(s, _)| s == name)
+            .map(|i| (i, self.wraps[i].1))
+            .ok_or_else(|| {
+                let mut known: Vec<&str> = self.wraps.iter().map(|(s, _)| s.as_str()).collect();
+                let more = known.len().saturating_sub(40);
+                known.truncate(40);
+                let list = if known.is_empty() {
+                    "the model has none".to_string()
+                } else if more > 0 {
+                    format!("the model has {} and {more} more", known.join(", "))
+                } else {
+                    format!("the model has {}", known.join(", "))
+                };
+                ctx.invalid(
+                    n,
+                    "wrap_object",
+                    path,
+                    &format!("no wrap object of that name; {list}"),
+                )
+            })
     }
 
     /// A frame as (final body index, pose in body).
@@ -266,7 +284,10 @@ pub(crate) fn build<'a, 'input>(
             .collect(),
         spheres: spheres.iter().map(|s| s.name.clone()).collect(),
         half_spaces: half_spaces.iter().map(|h| h.name.clone()).collect(),
-        wraps: wrap_objects.iter().map(|w| w.name.clone()).collect(),
+        wraps: wrap_objects
+            .iter()
+            .map(|w| (w.name.clone(), w.shape.class()))
+            .collect(),
     };
     let mut couplers = Vec::new();
     for &c in &parts.constraints {
