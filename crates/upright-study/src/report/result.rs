@@ -3,10 +3,12 @@
 
 use super::figure::StickFigure;
 use crate::analysis::MotionWindow;
-use crate::output::{read_sto, ContactGroups, Side, Summary};
+use crate::output::layout::coordinate_path;
+use crate::output::{Block, ContactGroups, MocoTable, Side, Summary};
 use crate::process::{read_table, Table};
 use std::path::{Path, PathBuf};
-use upright_model::{read_file, ReadOptions};
+use upright_model::{read_file, Model, ReadOptions};
+use upright_ocp::Trajectory;
 
 /// One result folder, loaded.
 #[derive(Debug, Clone)]
@@ -72,9 +74,13 @@ impl ReportResult {
             Some(run) if !run.sides.is_empty() => {
                 run.sides.iter().map(|(l, s)| Side::new(l, s)).collect()
             }
-            _ => Side::left_right(),
+            // Left and right, as far as the model has them (one-legged models have one).
+            _ => Side::left_right()
+                .into_iter()
+                .filter(|s| model.dof_index(&s.hip()).is_some())
+                .collect(),
         };
-        let traj = read_sto(&sto_path, &model).map_err(|e| e.to_string())?;
+        let traj = coordinates_of(&sto_path, &model)?;
         let groups = ContactGroups::new(&model, &sides)
             .map_err(|e| format!("{}: {e}", model_file.display()))?;
         let figure =
@@ -113,6 +119,43 @@ impl ReportResult {
             .collect();
         Some((p, self.series.time.clone(), y.to_vec()))
     }
+}
+
+/// The coordinate values and speeds of a MocoTrajectory file (any layout: states are
+/// found by their `/jointset/<joint>/<coordinate>/value|speed` names; a missing speed is
+/// taken as zero), as a trajectory with states `q`, `u` and no controls.
+pub fn coordinates_of(path: &Path, model: &Model) -> Result<Trajectory, String> {
+    let table = MocoTable::read(path).map_err(|e| e.to_string())?;
+    let mut value = Vec::new();
+    let mut speed = Vec::new();
+    for &c in model.dofs() {
+        let name = coordinate_path(model, c);
+        let Some(v) = table.column(Block::States, &format!("{name}/value")) else {
+            return Err(format!(
+                "{}: no state `{name}/value` of model {}; its states are: {}",
+                path.display(),
+                model.file,
+                table.block(Block::States).join(", ")
+            ));
+        };
+        value.push(v);
+        speed.push(table.column(Block::States, &format!("{name}/speed")));
+    }
+    let states = table
+        .rows
+        .iter()
+        .map(|row| {
+            let mut x: Vec<f64> = value.iter().map(|&j| row[j]).collect();
+            x.extend(speed.iter().map(|j| j.map_or(0.0, |j| row[j])));
+            x
+        })
+        .collect();
+    Ok(Trajectory {
+        times: table.times.clone(),
+        states,
+        controls: vec![Vec::new(); table.times.len()],
+        parameters: Vec::new(),
+    })
 }
 
 /// Makes `labels` unique by appending the folder name to repeated ones.
