@@ -7,6 +7,7 @@ use crate::output::layout::coordinate_path;
 use crate::output::{Block, ContactGroups, MocoTable, Side, Summary};
 use crate::process::{read_table, Table};
 use std::path::{Path, PathBuf};
+use upright_model::coordinate::MotionType;
 use upright_model::{read_file, Model, ReadOptions};
 use upright_ocp::Trajectory;
 
@@ -92,7 +93,7 @@ impl ReportResult {
             summary
                 .parameters
                 .iter()
-                .map(|(k, v)| format!("{k} = {}", crate::sweep_run::short_value(*v)))
+                .map(|(k, v)| parameter_label(&model, k, *v))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
@@ -118,6 +119,21 @@ impl ReportResult {
             .map(|&t| self.window.percent(t))
             .collect();
         Some((p, self.series.time.clone(), y.to_vec()))
+    }
+}
+
+/// `name = value` for a legend, in the study's units: SI, but degrees for the bounds of
+/// a rotational coordinate (`bounds.ankle_angle_l.max = 15°`).
+pub fn parameter_label(model: &Model, name: &str, value: f64) -> String {
+    let rotational = name
+        .strip_prefix("bounds.")
+        .and_then(|rest| rest.rsplit_once('.'))
+        .and_then(|(coord, _)| model.coordinate_index(coord))
+        .is_some_and(|c| model.coordinates[c].motion == MotionType::Rotational);
+    if rotational {
+        format!("{name} = {}°", (value.to_degrees() * 1e4).round() / 1e4)
+    } else {
+        format!("{name} = {}", crate::sweep_run::short_value(value))
     }
 }
 
@@ -169,5 +185,27 @@ pub fn unique_labels(results: &mut [ReportResult]) {
             let name = results[i].dir.display().to_string();
             results[i].label = format!("{} ({name})", results[i].label);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_of_rotations_are_labelled_in_degrees() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/sts_healthy_planar.osim"
+        );
+        let m = read_file(path, ReadOptions::default()).unwrap();
+        let l = parameter_label(&m, "bounds.ankle_angle_l.max", 15f64.to_radians());
+        assert_eq!(l, "bounds.ankle_angle_l.max = 15°");
+        let l = parameter_label(&m, "bounds.pelvis_ty.min", 0.5);
+        assert_eq!(l, "bounds.pelvis_ty.min = 0.5");
+        assert_eq!(
+            parameter_label(&m, "prosthesis.stiffness", 400.0),
+            "prosthesis.stiffness = 400"
+        );
     }
 }
