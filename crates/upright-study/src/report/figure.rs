@@ -53,12 +53,9 @@ pub struct StickFigure {
     pub scenery: Vec<SceneLine>,
 }
 
-/// What each point of the figure follows.
+/// What each point of the figure follows: a point fixed on a body (body, location in it).
 #[derive(Debug, Clone, Copy)]
-enum Anchor {
-    /// A point fixed on a body (body, location in it).
-    OnBody(usize, Vec3<f64>),
-}
+struct Anchor(usize, Vec3<f64>);
 
 impl StickFigure {
     /// The figure of `traj` (states `q` then `u` of `model`, one column per coordinate
@@ -77,7 +74,7 @@ impl StickFigure {
         let mut centre: Vec<Option<usize>> = vec![None; nb];
         for j in &model.joints {
             centre[j.child] = Some(anchors.len());
-            anchors.push(Anchor::OnBody(j.child, j.x_bm.p));
+            anchors.push(Anchor(j.child, j.x_bm.p));
         }
         let mut segments = Vec::new();
         let mut layers = Vec::new();
@@ -103,18 +100,18 @@ impl StickFigure {
             let mut sphere_points = Vec::new();
             for &s in &spheres {
                 let k = anchors.len();
-                anchors.push(Anchor::OnBody(b, model.spheres[s].center));
+                anchors.push(Anchor(b, model.spheres[s].center));
                 circles.push((k, model.spheres[s].radius));
                 sphere_point[s] = Some(k);
                 sphere_points.push((model.spheres[s].center.x, k));
             }
             if children.is_empty() {
                 if sphere_points.is_empty() {
-                    let Anchor::OnBody(_, origin) = anchors[own];
+                    let Anchor(_, origin) = anchors[own];
                     let tip = origin + (body.com - origin).scale(2.0);
                     segments.push([own, anchors.len()]);
                     layers.push(layer_of[b]);
-                    anchors.push(Anchor::OnBody(b, tip));
+                    anchors.push(Anchor(b, tip));
                 } else {
                     // A foot: the joint centre to each sphere, the spheres heel to toe.
                     sphere_points.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -149,11 +146,9 @@ impl StickFigure {
             points.push(
                 anchors
                     .iter()
-                    .map(|a| match *a {
-                        Anchor::OnBody(b, p) => {
-                            let g = kin.bodies[b].point_position(p);
-                            [g.x, g.y]
-                        }
+                    .map(|&Anchor(b, p)| {
+                        let g = kin.bodies[b].point_position(p);
+                        [g.x, g.y]
                     })
                     .collect(),
             );
