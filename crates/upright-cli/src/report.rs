@@ -8,13 +8,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use upright_study::analysis::Experiment;
 use upright_study::output::Summary;
-use upright_study::report::{build, unique_labels, ReportResult};
+use upright_study::report::{build, is_ioc_dir, unique_labels, IocResult, ReportResult};
 
 /// Arguments of `upright report`.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// Result folders of `upright predict`, or a sweep's folder (its members are taken in
-    /// the order of their parameter values).
+    /// Result folders of `upright predict`, a sweep's folder (its members are taken in
+    /// the order of their parameter values), or folders of `upright ioc`.
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
     /// The HTML file to write.
@@ -86,8 +86,13 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 /// Runs `upright report`.
 pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
     let mut dirs = Vec::new();
+    let mut ioc = Vec::new();
     for d in &args.dirs {
-        dirs.extend(result_dirs(d)?);
+        if is_ioc_dir(d) {
+            ioc.push(IocResult::load(d)?);
+        } else {
+            dirs.extend(result_dirs(d)?);
+        }
     }
     let mut results = Vec::with_capacity(dirs.len());
     for d in &dirs {
@@ -102,13 +107,17 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
         let names: Vec<String> = args.dirs.iter().map(|d| d.display().to_string()).collect();
         format!("upright report: {}", names.join(", "))
     });
-    let report = build(&title, &results, experiment.as_ref())?;
+    let report = build(&title, &results, &ioc, experiment.as_ref())?;
     write(&args.out, report.html.as_bytes())?;
     println!(
         "written: {} ({} result{}, {} plots, {} kB)",
         args.out.display(),
-        results.len(),
-        if results.len() == 1 { "" } else { "s" },
+        results.len() + ioc.len(),
+        if results.len() + ioc.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
         report.plots.len(),
         report.html.len() / 1024
     );
@@ -116,7 +125,9 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
         for p in &report.plots {
             write(&dir.join(format!("{}.svg", p.id)), p.svg().as_bytes())?;
         }
-        write(&dir.join("motion_strip.svg"), report.strip.as_bytes())?;
+        if !report.strip.is_empty() {
+            write(&dir.join("motion_strip.svg"), report.strip.as_bytes())?;
+        }
         println!(
             "written: {} plots and motion_strip.svg as SVG in {}",
             report.plots.len(),
@@ -128,8 +139,10 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
             let png = svg_to_png(&p.svg(), 2.0).map_err(|e| format!("plot {}: {e}", p.id))?;
             write(&dir.join(format!("{}.png", p.id)), &png)?;
         }
-        let png = svg_to_png(&report.strip, 2.0).map_err(|e| format!("motion strip: {e}"))?;
-        write(&dir.join("motion_strip.png"), &png)?;
+        if !report.strip.is_empty() {
+            let png = svg_to_png(&report.strip, 2.0).map_err(|e| format!("motion strip: {e}"))?;
+            write(&dir.join("motion_strip.png"), &png)?;
+        }
         println!(
             "written: {} plots and motion_strip.png as PNG in {}",
             report.plots.len(),

@@ -294,3 +294,50 @@ fn validate_against_a_known_offset_and_bad_experiment_files() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn report_of_an_inverse_optimal_control_run() {
+    let dir = temp("report-ioc");
+    let out = dir.join("ioc");
+    ok(&upright(&[
+        "ioc",
+        &repo("studies/ioc_general.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--seed",
+        "1",
+        "--budget",
+        "14",
+        "--quiet",
+    ]));
+    let html_path = dir.join("report.html");
+    ok(&upright(&[
+        "report",
+        out.to_str().unwrap(),
+        "--out",
+        html_path.to_str().unwrap(),
+    ]));
+    let html = std::fs::read_to_string(&html_path).unwrap();
+    assert!(html.contains("Inverse optimal control") && html.contains("<th>truth</th>"));
+    assert!(html.contains("Best upper-level loss so far") && html.contains("lower-level solves"));
+    let data = page_data(&html);
+    let e = &data["plots"]["ioc0_weight_error"]["curves"][0]["y"];
+    let last = e.as_array().unwrap().last().unwrap().as_f64().unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let reported = summary["weight_error"].as_f64().unwrap();
+    // The plot's last point is the error of the best weights in the history: the run's
+    // answer (to the 5 digits the page keeps).
+    assert!(
+        (last - reported).abs() <= 1e-4 * reported.max(1e-3),
+        "{last} vs {reported}"
+    );
+    assert_eq!(
+        data["plots"]["ioc0_best_loss"]["curves"][0]["y"]
+            .as_array()
+            .unwrap()
+            .len(),
+        14
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

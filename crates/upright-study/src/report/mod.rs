@@ -8,6 +8,7 @@
 
 pub mod figure;
 mod html;
+pub mod ioc;
 pub mod page;
 pub mod palette;
 pub mod plot;
@@ -16,6 +17,7 @@ pub mod result;
 pub mod strobe;
 pub mod tables;
 
+pub use ioc::{is_ioc_dir, IocResult};
 pub use plot::Plot;
 pub use plots::{sections, Section};
 pub use result::{unique_labels, ReportResult};
@@ -38,10 +40,12 @@ pub struct Report {
     pub validations: Vec<(String, Validation)>,
 }
 
-/// The report of `results`, titled `title`, with `experiment`'s bands and validation.
+/// The report of the predictions `results` and the inverse-optimal-control runs `ioc`,
+/// titled `title`, with `experiment`'s bands and validation.
 pub fn build(
     title: &str,
     results: &[ReportResult],
+    ioc: &[IocResult],
     experiment: Option<&Experiment>,
 ) -> Result<Report, String> {
     let mut validations = Vec::new();
@@ -51,10 +55,17 @@ pub fn build(
             validations.push((r.label.clone(), validate(&r.series, &file, e)?));
         }
     }
-    let sections = sections(results, experiment);
+    let mut sections = sections(results, experiment);
+    for (k, r) in ioc.iter().enumerate() {
+        sections.push(Section {
+            title: r.heading(),
+            plots: r.plots(&format!("ioc{k}_")),
+        });
+    }
     let html = page::page(
         title,
         results,
+        ioc,
         &sections,
         &validations,
         experiment.map(|e| e.file.as_str()),

@@ -85,6 +85,7 @@ fn plot_data(p: &Plot) -> Value {
     json!({
         "title": p.title,
         "unit": unit,
+        "x": p.x_axis.label,
         "curves": p.curves.iter().map(|c| json!({
             "label": c.label,
             "p": c.percent.iter().map(|&v| sig(v, 5)).collect::<Vec<_>>(),
@@ -149,6 +150,7 @@ fn far_leg_note(results: &[ReportResult]) -> String {
 pub fn page(
     title: &str,
     results: &[ReportResult],
+    ioc: &[super::IocResult],
     sections: &[Section],
     validations: &[(String, Validation)],
     experiment: Option<&str>,
@@ -165,8 +167,6 @@ pub fn page(
     });
     // `</` would end the script element early.
     let data = data.to_string().replace("</", "<\\/");
-    let vb = view_box(results);
-    let px_per_m = 260.0;
     let mut s = String::new();
     let _ = write!(
         s,
@@ -177,8 +177,12 @@ pub fn page(
          Normalised time: 0 % at motion onset, 100 % at its end (the fastest joint first \
          above and last below 2°/s).{exp}</p>",
         t = escape(title),
-        n = results.len(),
-        plural = if results.len() == 1 { "" } else { "s" },
+        n = results.len() + ioc.len(),
+        plural = if results.len() + ioc.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
         v = env!("CARGO_PKG_VERSION"),
         exp = experiment
             .map(|e| format!(
@@ -188,6 +192,32 @@ pub fn page(
             .unwrap_or_default(),
     );
     s.push_str(&tables::failures(results));
+    if !results.is_empty() {
+        motion_part(&mut s, results, validations);
+    }
+    for sec in sections {
+        let _ = write!(s, "<h2>{}</h2>", escape(&sec.title));
+        if let Some(r) = ioc.iter().find(|r| sec.title == r.heading()) {
+            s.push_str(&r.table());
+        }
+        s.push_str("<div class=\"plots\">");
+        for p in &sec.plots {
+            let _ = write!(s, "<div class=\"plot-box\">{}</div>", p.svg());
+        }
+        s.push_str("</div>");
+    }
+    let _ = writeln!(
+        s,
+        "<div id=\"tooltip\"></div><script id=\"report-data\" type=\"application/json\">{data}</script>\
+         <script>{SCRIPT}</script></body></html>"
+    );
+    s
+}
+
+/// The animation, film strip, run, peaks and validation tables of the predictions.
+fn motion_part(s: &mut String, results: &[ReportResult], validations: &[(String, Validation)]) {
+    let vb = view_box(results);
+    let px_per_m = 260.0;
     let _ = write!(
         s,
         "<h2>Motion</h2><div class=\"animation\"><div>\
@@ -227,17 +257,4 @@ pub fn page(
             s.push_str(&tables::validation(label, v));
         }
     }
-    for sec in sections {
-        let _ = write!(s, "<h2>{}</h2><div class=\"plots\">", escape(&sec.title));
-        for p in &sec.plots {
-            let _ = write!(s, "<div class=\"plot-box\">{}</div>", p.svg());
-        }
-        s.push_str("</div>");
-    }
-    let _ = writeln!(
-        s,
-        "<div id=\"tooltip\"></div><script id=\"report-data\" type=\"application/json\">{data}</script>\
-         <script>{SCRIPT}</script></body></html>"
-    );
-    s
 }

@@ -45,6 +45,27 @@ pub struct Plot {
     pub curves: Vec<Curve>,
     /// The experimental band, if any.
     pub band: Option<Band>,
+    /// The x axis.
+    pub x_axis: XAxis,
+}
+
+/// The x axis of a plot: what `Curve::percent` holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct XAxis {
+    /// Label with unit.
+    pub label: String,
+    /// Smallest and largest value shown.
+    pub range: (f64, f64),
+}
+
+impl XAxis {
+    /// Normalised time, 0-100 % of the motion.
+    pub fn motion() -> Self {
+        Self {
+            label: "motion (%)".into(),
+            range: (0.0, 100.0),
+        }
+    }
 }
 
 /// Width of a plot (px).
@@ -77,12 +98,15 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 }
 
 impl Plot {
-    /// The y range covered by curves (within 0-100 %) and band, padded to whole ticks.
+    /// The y range covered by curves (within the x range) and band, padded to whole
+    /// ticks.
     fn y_range(&self) -> (f64, f64, Vec<f64>) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (xa, xb) = self.x_axis.range;
+        let slack = 0.005 * (xb - xa);
         for c in &self.curves {
             for (p, v) in c.percent.iter().zip(&c.values) {
-                if (-0.5..=100.5).contains(p) && v.is_finite() {
+                if (xa - slack..=xb + slack).contains(p) && v.is_finite() {
                     lo = lo.min(*v);
                     hi = hi.max(*v);
                 }
@@ -145,20 +169,22 @@ impl Plot {
         let (ylo, yhi, yt) = self.y_range();
         let (x0, x1) = (LEFT, WIDTH - RIGHT);
         let (y0, y1) = (TOP + PLOT_HEIGHT, TOP);
-        let px = |p: f64| x0 + (x1 - x0) * p / 100.0;
+        let (xa, xb) = self.x_axis.range;
+        let px = |p: f64| x0 + (x1 - x0) * (p - xa) / (xb - xa);
         let py = |v: f64| y0 - (y0 - y1) * (v - ylo) / (yhi - ylo);
         let height = self.height();
         let mut s = String::new();
         let _ = write!(
             s,
-            r##"<svg xmlns="http://www.w3.org/2000/svg" class="plot" id="plot-{id}" width="{w}" height="{h}" viewBox="0 0 {w} {h}" data-x0="{x0}" data-x1="{x1}" data-y0="{y1}" data-y1="{y0}" font-family="Helvetica, Arial, sans-serif" font-size="12">"##,
+            r##"<svg xmlns="http://www.w3.org/2000/svg" class="plot" id="plot-{id}" width="{w}" height="{h}" viewBox="0 0 {w} {h}" data-x0="{x0}" data-x1="{x1}" data-xa="{xa}" data-xb="{xb}" data-motion="{motion}" font-family="Helvetica, Arial, sans-serif" font-size="12">"##,
             id = escape(&self.id),
             w = num(WIDTH),
             h = num(height),
             x0 = num(x0),
             x1 = num(x1),
-            y0 = num(y0),
-            y1 = num(y1),
+            xa = xa,
+            xb = xb,
+            motion = self.x_axis == XAxis::motion(),
         );
         let _ = write!(s, r##"<rect width="100%" height="100%" fill="#ffffff"/>"##);
         let _ = write!(
@@ -181,8 +207,12 @@ impl Plot {
                 l = tick_label(v, &yt)
             );
         }
-        for p in (0..=100).step_by(20) {
-            let x = px(p as f64);
+        let xt: Vec<f64> = ticks(xa, xb, 5)
+            .into_iter()
+            .filter(|t| (xa..=xb).contains(t))
+            .collect();
+        for &p in &xt {
+            let x = px(p);
             let _ = write!(
                 s,
                 r##"<line x1="{x}" x2="{x}" y1="{a}" y2="{b}" stroke="#e4e4e4"/><text x="{x}" y="{ty}" text-anchor="middle" fill="#222">{p}</text>"##,
@@ -190,6 +220,7 @@ impl Plot {
                 a = num(y1),
                 b = num(y0),
                 ty = num(y0 + 16.0),
+                p = tick_label(p, &xt),
             );
         }
         if ylo < 0.0 && yhi > 0.0 {
@@ -212,9 +243,10 @@ impl Plot {
         );
         let _ = write!(
             s,
-            r##"<text x="{}" y="{}" text-anchor="middle" fill="#111">motion (%)</text>"##,
+            r##"<text x="{}" y="{}" text-anchor="middle" fill="#111">{}</text>"##,
             num((x0 + x1) / 2.0),
-            num(y0 + 33.0)
+            num(y0 + 33.0),
+            escape(&self.x_axis.label)
         );
         let _ = write!(
             s,
@@ -383,6 +415,7 @@ mod tests {
                 mean: vec![85.0, 2.0],
                 sd: vec![5.0, 2.0],
             }),
+            x_axis: XAxis::motion(),
         };
         let s = plot.svg();
         assert!(s.starts_with("<svg") && s.ends_with("</svg>"));

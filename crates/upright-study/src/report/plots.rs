@@ -5,7 +5,7 @@
 //! variable.
 
 use super::palette::style;
-use super::plot::{Band, Curve, Plot};
+use super::plot::{Band, Curve, Plot, XAxis};
 use super::result::ReportResult;
 use crate::analysis::Experiment;
 use crate::output::Side;
@@ -55,6 +55,7 @@ fn plot(
         y_label: y_label.to_string(),
         curves,
         band,
+        x_axis: XAxis::motion(),
     })
 }
 

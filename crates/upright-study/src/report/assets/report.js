@@ -4,131 +4,145 @@
   "use strict";
   var data = JSON.parse(document.getElementById("report-data").textContent);
   var NS = "http://www.w3.org/2000/svg";
-  var stage = document.getElementById("stage");
-  var slider = document.getElementById("slider");
-  var playButton = document.getElementById("play");
-  var timeText = document.getElementById("time");
-  var duration = 0;
-  data.results.forEach(function (r) {
-    duration = Math.max(duration, r.times[r.times.length - 1]);
-  });
+  if (document.getElementById("stage")) animation();
 
-  function el(name, attrs, parent) {
-    var e = document.createElementNS(NS, name);
-    Object.keys(attrs).forEach(function (k) { e.setAttribute(k, attrs[k]); });
-    parent.appendChild(e);
-    return e;
-  }
-
-  // Build the figure of every result: scenery once, then segments, spheres and arrows.
-  var world = document.getElementById("world");
-  var drawn = data.results.map(function (r, k) {
-    var g = el("g", { "class": "figure", opacity: k === 0 ? "1" : "0.75" }, world);
-    if (k === 0) {
-      r.scenery.forEach(function (s) {
-        el("line", { x1: s[0], y1: s[1], x2: s[2], y2: s[3], stroke: "#555",
-                     "stroke-width": 0.012 }, g);
-      });
-    }
-    var segs = r.segments.map(function (s, i) {
-      var far = r.layers[i] >= 2;
-      return el("line", { "class": "segment", stroke: r.colour, "stroke-width": far ? 0.014 : 0.02,
-                          "stroke-opacity": far ? 0.4 : 1, "stroke-linecap": "round",
-                          "stroke-dasharray": r.dash_m }, g);
+  // The stick figure: play, pause, slider, and the cursor in the motion plots.
+  function animation() {
+    var stage = document.getElementById("stage");
+    var slider = document.getElementById("slider");
+    var playButton = document.getElementById("play");
+    var timeText = document.getElementById("time");
+    var duration = 0;
+    data.results.forEach(function (r) {
+      duration = Math.max(duration, r.times[r.times.length - 1]);
     });
-    var circles = r.circles.map(function (c) {
-      return el("circle", { r: c[1], fill: "none", stroke: r.colour, "stroke-width": 0.006 }, g);
-    });
-    var arrows = r.groups.map(function () {
-      var a = el("g", { "class": "arrow" }, g);
-      var shaft = el("line", { stroke: "#b00020", "stroke-width": 0.012 }, a);
-      var head = el("polygon", { fill: "#b00020" }, a);
-      return { g: a, shaft: shaft, head: head };
-    });
-    return { r: r, segs: segs, circles: circles, arrows: arrows };
-  });
 
-  function frameAt(times, t) {
-    var lo = 0, hi = times.length - 1;
-    if (t <= times[0]) return [0, 0, 0];
-    if (t >= times[hi]) return [hi, hi, 0];
-    while (hi - lo > 1) {
-      var mid = (lo + hi) >> 1;
-      if (times[mid] <= t) lo = mid; else hi = mid;
+    function el(name, attrs, parent) {
+      var e = document.createElementNS(NS, name);
+      Object.keys(attrs).forEach(function (k) { e.setAttribute(k, attrs[k]); });
+      parent.appendChild(e);
+      return e;
     }
-    return [lo, hi, (t - times[lo]) / (times[hi] - times[lo])];
-  }
-  function lerp(a, b, f) { return a + (b - a) * f; }
 
-  var scale = data.arrow_metres_per_bw;
-  function draw(t) {
-    drawn.forEach(function (d) {
-      var r = d.r, fr = frameAt(r.times, t);
-      var A = r.points[fr[0]], B = r.points[fr[1]], f = fr[2];
-      function pt(i) { return [lerp(A[2 * i], B[2 * i], f), lerp(A[2 * i + 1], B[2 * i + 1], f)]; }
-      r.segments.forEach(function (s, i) {
-        var p = pt(s[0]), q = pt(s[1]);
-        d.segs[i].setAttribute("x1", p[0]); d.segs[i].setAttribute("y1", p[1]);
-        d.segs[i].setAttribute("x2", q[0]); d.segs[i].setAttribute("y2", q[1]);
+    // Build the figure of every result: scenery once, then segments, spheres and arrows.
+    var world = document.getElementById("world");
+    var drawn = data.results.map(function (r, k) {
+      var g = el("g", { "class": "figure", opacity: k === 0 ? "1" : "0.75" }, world);
+      if (k === 0) {
+        r.scenery.forEach(function (s) {
+          el("line", { x1: s[0], y1: s[1], x2: s[2], y2: s[3], stroke: "#555",
+                       "stroke-width": 0.012 }, g);
+        });
+      }
+      var segs = r.segments.map(function (s, i) {
+        var far = r.layers[i] >= 2;
+        return el("line", { "class": "segment", stroke: r.colour, "stroke-width": far ? 0.014 : 0.02,
+                            "stroke-opacity": far ? 0.4 : 1, "stroke-linecap": "round",
+                            "stroke-dasharray": r.dash_m }, g);
       });
-      r.circles.forEach(function (c, i) {
-        var p = pt(c[0]);
-        d.circles[i].setAttribute("cx", p[0]); d.circles[i].setAttribute("cy", p[1]);
+      var circles = r.circles.map(function (c) {
+        return el("circle", { r: c[1], fill: "none", stroke: r.colour, "stroke-width": 0.006 }, g);
       });
-      var k = f < 0.5 ? fr[0] : fr[1];
-      r.groups.forEach(function (name, i) {
-        var a = r.arrows[k][i], view = d.arrows[i];
-        if (!a) { view.g.setAttribute("visibility", "hidden"); return; }
-        view.g.setAttribute("visibility", "visible");
-        var x = a[0], y = a[1], dx = a[2] * scale, dy = a[3] * scale;
-        view.shaft.setAttribute("x1", x); view.shaft.setAttribute("y1", y);
-        view.shaft.setAttribute("x2", x + dx); view.shaft.setAttribute("y2", y + dy);
-        var len = Math.sqrt(dx * dx + dy * dy) || 1, ux = dx / len, uy = dy / len;
-        var h = Math.min(0.05, 0.4 * len), w = 0.5 * h;
-        var tx = x + dx, ty = y + dy;
-        view.head.setAttribute("points",
-          [tx, ty, tx - h * ux - w * uy, ty - h * uy + w * ux,
-           tx - h * ux + w * uy, ty - h * uy - w * ux].join(" "));
+      var arrows = r.groups.map(function () {
+        var a = el("g", { "class": "arrow" }, g);
+        var shaft = el("line", { stroke: "#b00020", "stroke-width": 0.012 }, a);
+        var head = el("polygon", { fill: "#b00020" }, a);
+        return { g: a, shaft: shaft, head: head };
       });
+      return { r: r, segs: segs, circles: circles, arrows: arrows };
     });
-    timeText.textContent = t.toFixed(3) + " s";
-    slider.value = String(Math.round(1000 * t / (duration || 1)));
-    var first = data.results[0];
-    var pct = 100 * (t - first.onset) / ((first.end - first.onset) || 1);
-    var cursors = document.querySelectorAll("svg.plot line.cursor");
-    for (var i = 0; i < cursors.length; i++) {
-      var svg = cursors[i].ownerSVGElement;
-      var x0 = +svg.getAttribute("data-x0"), x1 = +svg.getAttribute("data-x1");
-      var x = x0 + (x1 - x0) * pct / 100;
-      cursors[i].setAttribute("x1", x); cursors[i].setAttribute("x2", x);
-      cursors[i].setAttribute("visibility", pct >= 0 && pct <= 100 ? "visible" : "hidden");
-    }
-    current = t;
-  }
 
-  var current = 0, playing = false, lastStamp = null;
-  function tick(stamp) {
-    if (!playing) return;
-    if (lastStamp !== null) {
-      var t = current + (stamp - lastStamp) / 1000;
-      if (t > duration) t = 0;
-      draw(t);
+    function frameAt(times, t) {
+      var lo = 0, hi = times.length - 1;
+      if (t <= times[0]) return [0, 0, 0];
+      if (t >= times[hi]) return [hi, hi, 0];
+      while (hi - lo > 1) {
+        var mid = (lo + hi) >> 1;
+        if (times[mid] <= t) lo = mid; else hi = mid;
+      }
+      return [lo, hi, (t - times[lo]) / (times[hi] - times[lo])];
     }
-    lastStamp = stamp;
-    requestAnimationFrame(tick);
+    function lerp(a, b, f) { return a + (b - a) * f; }
+
+    var scale = data.arrow_metres_per_bw;
+    function draw(t) {
+      drawn.forEach(function (d) {
+        var r = d.r, fr = frameAt(r.times, t);
+        var A = r.points[fr[0]], B = r.points[fr[1]], f = fr[2];
+        function pt(i) { return [lerp(A[2 * i], B[2 * i], f), lerp(A[2 * i + 1], B[2 * i + 1], f)]; }
+        r.segments.forEach(function (s, i) {
+          var p = pt(s[0]), q = pt(s[1]);
+          d.segs[i].setAttribute("x1", p[0]); d.segs[i].setAttribute("y1", p[1]);
+          d.segs[i].setAttribute("x2", q[0]); d.segs[i].setAttribute("y2", q[1]);
+        });
+        r.circles.forEach(function (c, i) {
+          var p = pt(c[0]);
+          d.circles[i].setAttribute("cx", p[0]); d.circles[i].setAttribute("cy", p[1]);
+        });
+        var k = f < 0.5 ? fr[0] : fr[1];
+        r.groups.forEach(function (name, i) {
+          var a = r.arrows[k][i], view = d.arrows[i];
+          if (!a) { view.g.setAttribute("visibility", "hidden"); return; }
+          view.g.setAttribute("visibility", "visible");
+          var x = a[0], y = a[1], dx = a[2] * scale, dy = a[3] * scale;
+          view.shaft.setAttribute("x1", x); view.shaft.setAttribute("y1", y);
+          view.shaft.setAttribute("x2", x + dx); view.shaft.setAttribute("y2", y + dy);
+          var len = Math.sqrt(dx * dx + dy * dy) || 1, ux = dx / len, uy = dy / len;
+          var h = Math.min(0.05, 0.4 * len), w = 0.5 * h;
+          var tx = x + dx, ty = y + dy;
+          view.head.setAttribute("points",
+            [tx, ty, tx - h * ux - w * uy, ty - h * uy + w * ux,
+             tx - h * ux + w * uy, ty - h * uy - w * ux].join(" "));
+        });
+      });
+      timeText.textContent = t.toFixed(3) + " s";
+      slider.value = String(Math.round(1000 * t / (duration || 1)));
+      var first = data.results[0];
+      var pct = 100 * (t - first.onset) / ((first.end - first.onset) || 1);
+      var cursors = document.querySelectorAll("svg.plot[data-motion=true] line.cursor");
+      for (var i = 0; i < cursors.length; i++) {
+        var svg = cursors[i].ownerSVGElement;
+        var x0 = +svg.getAttribute("data-x0"), x1 = +svg.getAttribute("data-x1");
+        var x = x0 + (x1 - x0) * pct / 100;
+        cursors[i].setAttribute("x1", x); cursors[i].setAttribute("x2", x);
+        cursors[i].setAttribute("visibility", pct >= 0 && pct <= 100 ? "visible" : "hidden");
+      }
+      current = t;
+    }
+
+    var current = 0, playing = false, lastStamp = null;
+    function tick(stamp) {
+      if (!playing) return;
+      if (lastStamp !== null) {
+        var t = current + (stamp - lastStamp) / 1000;
+        if (t > duration) t = 0;
+        draw(t);
+      }
+      lastStamp = stamp;
+      requestAnimationFrame(tick);
+    }
+    function play() {
+      if (playing) return;
+      playing = true; lastStamp = null; playButton.textContent = "Pause";
+      requestAnimationFrame(tick);
+    }
+    function pause() { playing = false; playButton.textContent = "Play"; }
+    playButton.addEventListener("click", function () { if (playing) pause(); else play(); });
+    slider.addEventListener("input", function () {
+      pause();
+      draw(duration * (+slider.value) / 1000);
+    });
+    draw(0);
+
+    // For tests and scripting: the animation's time and controls.
+    window.uprightReport = {
+      time: function () { return current; },
+      duration: duration,
+      play: play,
+      pause: pause,
+      seek: function (t) { pause(); draw(t); }
+    };
   }
-  function play() {
-    if (playing) return;
-    playing = true; lastStamp = null; playButton.textContent = "Pause";
-    requestAnimationFrame(tick);
-  }
-  function pause() { playing = false; playButton.textContent = "Play"; }
-  playButton.addEventListener("click", function () { if (playing) pause(); else play(); });
-  slider.addEventListener("input", function () {
-    pause();
-    draw(duration * (+slider.value) / 1000);
-  });
-  draw(0);
 
   // Hover read-out: the value of every curve at the pointer's normalised time.
   var tip = document.getElementById("tooltip");
@@ -141,16 +155,18 @@
         var box = svg.getBoundingClientRect();
         var sx = box.width / (+svg.getAttribute("width"));
         var x0 = +svg.getAttribute("data-x0") * sx, x1 = +svg.getAttribute("data-x1") * sx;
-        var pct = 100 * (ev.clientX - box.left - x0) / (x1 - x0);
-        if (pct < 0 || pct > 100) { tip.style.display = "none"; return; }
-        var lines = [info.title + " at " + pct.toFixed(1) + " %"];
+        var xa = +svg.getAttribute("data-xa"), xb = +svg.getAttribute("data-xb");
+        var pct = xa + (xb - xa) * (ev.clientX - box.left - x0) / (x1 - x0);
+        if (pct < xa || pct > xb) { tip.style.display = "none"; return; }
+        var motion = svg.getAttribute("data-motion") === "true";
+        var lines = [info.title + " at " + (motion ? pct.toFixed(1) + " %" : info.x + " " + pct.toPrecision(3))];
         info.curves.forEach(function (c) {
           var best = 0;
           for (var k = 1; k < c.p.length; k++) {
             if (Math.abs(c.p[k] - pct) < Math.abs(c.p[best] - pct)) best = k;
           }
           lines.push(c.label + ": " + (c.y[best] === null ? "–" : c.y[best].toPrecision(4)) +
-                     " " + info.unit + " (" + c.t[best].toFixed(3) + " s)");
+                     " " + info.unit + (motion ? " (" + c.t[best].toFixed(3) + " s)" : ""));
         });
         tip.textContent = lines.join("\n");
         tip.style.display = "block";
@@ -161,12 +177,4 @@
     })(plots[i]);
   }
 
-  // For tests and scripting: the animation's time and controls.
-  window.uprightReport = {
-    time: function () { return current; },
-    duration: duration,
-    play: play,
-    pause: pause,
-    seek: function (t) { pause(); draw(t); }
-  };
 })();
