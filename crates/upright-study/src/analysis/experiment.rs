@@ -151,6 +151,18 @@ mod tests {
     }
 
     #[test]
+    fn reads_an_opensim_sto_with_time_as_percent() {
+        let sto = "experiment\nversion=1\nendheader\ntime\tknee_deg_mean\tknee_deg_sd\n\
+                   0\t90\t5\n40\t60\t5\n80\t10\t4\n100\t0\t3\n";
+        let e = Experiment::parse(sto, "e.sto").unwrap();
+        assert_eq!(e.percent, vec![0.0, 40.0, 80.0, 100.0]);
+        assert_eq!(e.variable("knee_deg").unwrap().sd, vec![5.0, 5.0, 4.0, 3.0]);
+        let bad = sto.replace("knee_deg_sd", "knee_sd");
+        let msg = Experiment::parse(&bad, "e.sto").unwrap_err().to_string();
+        assert!(msg.starts_with("e.sto:4:"), "{msg}");
+    }
+
+    #[test]
     fn errors_name_the_file_column_and_what_is_accepted() {
         let bad = |text: &str| Experiment::parse(text, "x.csv").unwrap_err().to_string();
         let e = bad("percent,knee_deg_mean\n0,1\n1,2\n2,3\n3,4\n");
