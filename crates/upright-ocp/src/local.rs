@@ -76,6 +76,43 @@ fn jacobian_c<F: LocalVectorFn, const C: usize>(
     }
 }
 
+/// Marks in `nz` (`n_out × n_in`, row-major) every output that depends on an input at
+/// `z`: each input is seeded with a NaN derivative, which any arithmetic that uses it
+/// carries to the outputs (even where the derivative itself is zero, as for `v²` at
+/// `v = 0`). Only a branch on a value can hide a dependence, so callers take the union
+/// over several points.
+pub(crate) fn mark_dependence<F: LocalVectorFn>(f: &F, z: &[f64], nz: &mut [bool]) {
+    const C: usize = 8;
+    let n = z.len();
+    let m = f.n_out();
+    let zero = DualSVec64::<C>::from_re(0.0);
+    let mut zs = vec![zero; n];
+    let mut out = vec![zero; m];
+    let mut start = 0;
+    while start < n {
+        let width = C.min(n - start);
+        for (i, zi) in zs.iter_mut().enumerate() {
+            *zi = DualSVec64::<C>::from_re(z[i]);
+            if i >= start && i < start + width {
+                let d = zi.derivative(i - start);
+                *zi = DualSVec64::new(d.re, d.eps * f64::NAN);
+            }
+        }
+        out.iter_mut().for_each(|o| *o = zero);
+        f.eval(&zs, &mut out);
+        for (r, o) in out.iter().enumerate() {
+            if let Some(e) = &o.eps.0 {
+                for c in 0..width {
+                    if e[c] != 0.0 || e[c].is_nan() {
+                        nz[r * n + start + c] = true;
+                    }
+                }
+            }
+        }
+        start += width;
+    }
+}
+
 /// Dense symmetric Hessian (row-major `n × n`, both triangles filled) and value of `f` at `z`.
 pub(crate) fn hessian<F: LocalScalarFn>(f: &F, z: &[f64], hess: &mut [f64]) -> f64 {
     match chunk(z.len()) {
@@ -162,6 +199,21 @@ mod tests {
         assert!((j[11 + 10] - z[0].sin()).abs() < 1e-14);
         assert!((j[11 + 3] - z[3].exp()).abs() < 1e-14);
         assert_eq!(j[11 + 5], 0.0);
+    }
+
+    #[test]
+    fn dependence_is_structural() {
+        // At z = 0 every derivative of out[0] (Σ i z_i²) vanishes, yet it depends on
+        // every input (z[0] too: a constant factor 0 is kept as a dependence); out[1]
+        // on z[0], z[3] and z[10] only.
+        let z = vec![0.0; 11];
+        let mut nz = vec![false; 22];
+        mark_dependence(&Poly, &z, &mut nz);
+        for i in 0..11 {
+            assert!(nz[i], "out[0] depends on z[{i}]");
+        }
+        let deps: Vec<usize> = (0..11).filter(|&i| nz[11 + i]).collect();
+        assert_eq!(deps, vec![0, 3, 10]);
     }
 
     #[test]

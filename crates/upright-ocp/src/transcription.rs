@@ -4,7 +4,7 @@ use crate::error::OcpError;
 use crate::functions::OcpFunctions;
 use crate::grid::{DefectPart, Grid};
 use crate::hessian_plan::{mark_pattern, HessianPlan};
-use crate::local::{hessian, jacobian, LocalVectorFn};
+use crate::local::{hessian, jacobian, mark_dependence, LocalVectorFn};
 use crate::ocp::Ocp;
 use crate::pieces::{Dims, EndFn, EndLagrangian, Parts, PointFn, PointLagrangian};
 use crate::problem::MidpointRule;
@@ -96,6 +96,9 @@ pub struct Transcription<F> {
     /// Block plans of the point Hessian, one per output group (dynamics, path
     /// constraints, integrands), made at the first Hessian evaluation.
     plans: OnceLock<[HessianPlan; 3]>,
+    /// Which local variables each state's dynamics depends on (`nx × nz_point`,
+    /// row-major): the defect rows' Jacobian pattern, found at set-up.
+    dynamics_pattern: Vec<bool>,
 }
 
 impl<F: OcpFunctions> Transcription<F> {
@@ -178,7 +181,9 @@ impl<F: OcpFunctions> Transcription<F> {
             setup_seconds: 0.0,
             parallel_now: AtomicBool::new(false),
             plans: OnceLock::new(),
+            dynamics_pattern: Vec::new(),
         };
+        t.dynamics_pattern = t.probe_dynamics_pattern();
         t.parallel_now.store(
             t.settings.parallel == Parallelism::Always,
             Ordering::Relaxed,
@@ -644,6 +649,54 @@ impl<F: OcpFunctions> Transcription<F> {
         .is_some()
     }
 
+    /// The dependence of the dynamics on the local variables, united over probe points
+    /// spread inside the bounds at the first, middle and last grid points (see
+    /// [`mark_dependence`]). Defect rows then carry only the columns their dynamics
+    /// touch: for the implicit multibody form `f = (q̇, q̈)` three or four per point
+    /// instead of every local variable, which keeps the KKT matrix sparse.
+    fn probe_dynamics_pattern(&self) -> Vec<bool> {
+        let d = self.dims;
+        let nz = d.nz_point();
+        let spec = self.ocp.spec();
+        let mut bounds: Vec<crate::Bounds> = Vec::with_capacity(nz);
+        bounds.extend(spec.states.iter().map(|s| s.bounds));
+        bounds.extend(spec.controls.iter().map(|c| c.bounds));
+        bounds.extend(spec.parameters.iter().map(|p| p.bounds));
+        if d.t0_free {
+            bounds.push(spec.initial_time);
+        }
+        if d.tf_free {
+            bounds.push(spec.final_time);
+        }
+        let mut nzd = vec![false; d.nx * nz];
+        let npts = self.grid.len();
+        if nz == 0 || d.nx == 0 {
+            return nzd;
+        }
+        let mut out = vec![false; d.no_point() * nz];
+        for (k, t) in [(0, 0.5), (npts / 2, 0.29), (npts - 1, 0.71)] {
+            let z: Vec<f64> = bounds
+                .iter()
+                .enumerate()
+                .map(|(a, b)| {
+                    // Different inputs at different fractions of their range.
+                    let t = (t + 0.137 * a as f64).fract();
+                    match (b.lower.is_finite(), b.upper.is_finite()) {
+                        (true, true) => b.lower + (b.upper - b.lower) * t,
+                        (true, false) => b.lower + t,
+                        (false, true) => b.upper - t,
+                        (false, false) => 2.0 * t - 1.0,
+                    }
+                })
+                .collect();
+            let mut point = self.point_fn(k);
+            point.parts = Parts::only(0);
+            mark_dependence(&point, &z, &mut out);
+        }
+        nzd.copy_from_slice(&out[..d.nx * nz]);
+        nzd
+    }
+
     /// Emits every Jacobian contribution in a fixed order (values from `c`).
     fn emit_jacobian<K: Sink>(&self, c: &Cache, sink: &mut K) {
         let d = self.dims;
@@ -673,7 +726,19 @@ impl<F: OcpFunctions> Transcription<F> {
                         }
                         let f = c.o[k * no + state];
                         let jrow = &c.jo[(k * no + state) * nz..(k * no + state + 1) * nz];
+                        let depends = &self.dynamics_pattern[state * nz..(state + 1) * nz];
                         for (a, &jv) in jrow.iter().enumerate() {
+                            if !depends[a]
+                                && a != state
+                                && self.duration_derivative(a, first_time) == 0.0
+                            {
+                                debug_assert!(
+                                    jv == 0.0,
+                                    "dynamics of state {state} depend on local variable {a} \
+                                     outside the probed pattern"
+                                );
+                                continue;
+                            }
                             let mut v = -duration * hf * b * jv
                                 - hf * b * f * self.duration_derivative(a, first_time);
                             if a == state {

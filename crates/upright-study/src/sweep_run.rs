@@ -108,7 +108,6 @@ pub struct MemberResult {
     pub summary: Summary,
 }
 
-
 struct State {
     started: Vec<bool>,
     /// Per member: its trajectory once solved (the warm start of its neighbours).
