@@ -94,8 +94,12 @@ pub(crate) fn mark_dependence<F: LocalVectorFn>(f: &F, z: &[f64], nz: &mut [bool
         for (i, zi) in zs.iter_mut().enumerate() {
             *zi = DualSVec64::<C>::from_re(z[i]);
             if i >= start && i < start + width {
-                let d = zi.derivative(i - start);
-                *zi = DualSVec64::new(d.re, d.eps * f64::NAN);
+                *zi = zi.derivative(i - start);
+                if let Some(e) = zi.eps.0.as_mut() {
+                    e.iter_mut()
+                        .filter(|v| **v != 0.0)
+                        .for_each(|v| *v = f64::NAN);
+                }
             }
         }
         out.iter_mut().for_each(|o| *o = zero);
