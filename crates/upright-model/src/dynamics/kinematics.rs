@@ -114,13 +114,18 @@ pub fn kinematics_into<S: Scalar>(model: &Model, kin: &mut Kinematics<S>) {
         joint_origin,
         partials,
     } = kin;
+    // Reserved up front: with dual numbers an element is kilobytes, and growing a
+    // fresh workspace would copy them over again.
     bodies.clear();
+    bodies.reserve(model.joints.len() + 1);
     bodies.push(BodyKinematics::ground());
     joint_origin.clear();
+    joint_origin.reserve(model.joints.len());
     partials.clear();
     partials.resize(model.coordinates.len(), (Vec3::zero(), Vec3::zero()));
     for joint in &model.joints {
-        let p = bodies[joint.parent];
+        // Borrowed, not copied (a copy is 24 scalars).
+        let p = &bodies[joint.parent];
         let start = joint.coordinates.first().copied().unwrap_or(0);
         let end = start + joint.coordinates.len();
         let jm = joint.motion(
