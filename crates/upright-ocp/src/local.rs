@@ -213,8 +213,8 @@ mod tests {
         let z = vec![0.0; 11];
         let mut nz = vec![false; 22];
         mark_dependence(&Poly, &z, &mut nz);
-        for i in 0..11 {
-            assert!(nz[i], "out[0] depends on z[{i}]");
+        for (i, &d) in nz[..11].iter().enumerate() {
+            assert!(d, "out[0] depends on z[{i}]");
         }
         let deps: Vec<usize> = (0..11).filter(|&i| nz[11 + i]).collect();
         assert_eq!(deps, vec![0, 3, 10]);
