@@ -54,6 +54,8 @@ pub enum Suite {
     /// The nominal amputee sit-to-stand (50 intervals) from its first guess, and the
     /// four-member stiffness sweep.
     Sts,
+    /// The muscle-driven squat-to-stand (Moco's example problem) at 25 and 50 intervals.
+    Squat,
 }
 
 /// Arguments of `upright bench`.
@@ -136,6 +138,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
     match args.suite {
         Suite::Ocp => Ok(run_ocp(args)?),
         Suite::Sts => crate::bench_sts::run(args),
+        Suite::Squat => crate::bench_squat::run(args),
     }
 }
 

@@ -121,7 +121,7 @@ fn request(args: &EquilibriumArgs) -> Result<Request, CliError> {
             return Err("with a study file the locks, guesses and contacts come from the study; drop --lock, --guess and --contacts".into());
         }
         let study = Study::read(&args.model)?;
-        let p = study.postures.get(match phase {
+        let p = study.postures()?.get(match phase {
             PhaseArg::Initial => Phase::Initial,
             PhaseArg::Final => Phase::Final,
         });

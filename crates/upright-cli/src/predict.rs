@@ -1,4 +1,5 @@
-//! `upright predict`: one torque-driven prediction from a study file, with its result
+//! `upright predict`: one torque-driven or (with `[muscles]`) muscle-driven prediction
+//! from a study file, with its result
 //! folder (`solution.sto`, `timeseries.csv`, `summary.json`) and a short human summary.
 
 use crate::CliError;
@@ -6,6 +7,8 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use upright_study::muscle_predict::prepare_muscle;
+use upright_study::muscle_results::write_muscle_results;
 use upright_study::output::Summary;
 use upright_study::predict::prepare;
 use upright_study::results::write_results;
@@ -116,6 +119,60 @@ pub fn peaks_table(summary: &Summary) -> Vec<String> {
     lines
 }
 
+/// A muscle-driven prediction (the study has a `[muscles]` section).
+fn run_muscle(
+    args: &PredictArgs,
+    study: &Study,
+    out: &Path,
+    set: &[(String, f64)],
+) -> Result<ExitCode, CliError> {
+    let begin = Instant::now();
+    let prepared = prepare_muscle(study, set)?;
+    let setup = begin.elapsed().as_secs_f64();
+    if !args.quiet {
+        eprintln!(
+            "{}: muscle-driven, {} muscles ({} with compliant tendons), {} variables, {} constraints; set-up took {setup:.2} s",
+            args.study.display(),
+            prepared.model.muscles.len(),
+            prepared.functions.compliant().len(),
+            prepared.transcription.num_variables(),
+            prepared.transcription.num_constraints()
+        );
+    }
+    let mut progress = progress_printer(
+        String::new(),
+        prepared.settings.max_iterations,
+        prepared.settings.max_wall_seconds,
+        args.quiet,
+    );
+    let solution = prepared.solve(None, Some(&mut progress))?;
+    let summary = write_muscle_results(out, &prepared, &solution)?;
+    println!(
+        "{}: {} after {} iterations in {:.2} s (solve {:.2} s), objective {:.6}",
+        args.study.display(),
+        solution.status,
+        solution.iterations,
+        begin.elapsed().as_secs_f64(),
+        solution.timings.total_seconds,
+        solution.objective
+    );
+    for (k, v) in &summary.goals {
+        println!("  {k:<24} {v:.6}");
+    }
+    if !solution.converged() {
+        println!("NOT CONVERGED: worst constraints:");
+        for v in solution.worst_violations.iter().take(5) {
+            println!("  {} by {:.3e}", v.description, v.amount);
+        }
+    }
+    println!("written: {}", out.display());
+    Ok(if solution.converged() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
 /// Runs `upright predict`.
 pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
     let study = read_study(&args.study, args.intervals)?;
@@ -130,6 +187,9 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
             )
         })?;
     let set = parse_set(&args.set)?;
+    if study.muscles.is_some() {
+        return run_muscle(args, &study, &out, &set);
+    }
     let begin = Instant::now();
     let prepared = prepare(&study, &set)?;
     let setup = begin.elapsed().as_secs_f64();

@@ -4,7 +4,11 @@
 
 pub mod analysis;
 pub mod guess;
+pub mod muscle_driven;
+pub mod muscle_predict;
+pub mod muscle_results;
 pub mod output;
+pub mod path_taylor;
 pub mod predict;
 pub mod process;
 pub mod report;

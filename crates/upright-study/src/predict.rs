@@ -56,9 +56,10 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
     if let Some(p) = &study.prosthesis {
         p.apply(&mut model).map_err(|e| format!("{file}: {e}"))?;
     }
-    let q_start = solve_posture(&model, &study.postures.initial)
+    let postures = study.postures()?.clone();
+    let q_start = solve_posture(&model, &postures.initial)
         .map_err(|e| format!("{file}: start posture ([postures.initial]): {e}"))?;
-    let mut q_end = solve_posture(&model, &study.postures.end)
+    let mut q_end = solve_posture(&model, &postures.end)
         .map_err(|e| format!("{file}: end posture ([postures.final]): {e}"))?;
 
     let free_at_end = task_spec

@@ -60,8 +60,8 @@ fn nominal_amputee_study_on_a_coarse_mesh() {
         .unwrap()
         .apply(&mut model)
         .unwrap();
-    let q0 = solve_posture(&model, &study.postures.initial).unwrap();
-    let q1 = solve_posture(&model, &study.postures.end).unwrap();
+    let q0 = solve_posture(&model, &study.postures.as_ref().unwrap().initial).unwrap();
+    let q1 = solve_posture(&model, &study.postures.as_ref().unwrap().end).unwrap();
     let traj = sol.reached();
     let n = model.ndof();
     let free = model.dof_index("pelvis_tx").unwrap();

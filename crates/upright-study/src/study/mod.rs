@@ -11,6 +11,7 @@ mod constraints;
 mod first_guess;
 mod goals;
 mod mesh;
+mod muscles;
 mod posture;
 mod prosthesis;
 mod solver;
@@ -22,6 +23,7 @@ pub use constraints::Constraint;
 pub use first_guess::{FirstGuess, ViaPosture};
 pub use goals::Goal;
 pub use mesh::{MeshSpec, Transcription};
+pub use muscles::{MuscleSpec, TendonChoice};
 pub use posture::{solve_posture, Phase, PostureSpec, Postures};
 pub use prosthesis::Prosthesis;
 pub use solver::{BackendName, HessianName, SolverSpec};
@@ -73,8 +75,12 @@ pub struct Study {
     /// that side's coordinate names (e.g. `_l`).
     #[serde(default)]
     pub sides: BTreeMap<String, String>,
-    /// End postures.
-    pub postures: Postures,
+    /// End postures found by the equilibrium method (torque-driven predictions; a
+    /// muscle-driven one gives them in `[task.initial]` and `[task.final]`).
+    pub postures: Option<Postures>,
+    /// The muscle model of a muscle-driven prediction (its presence makes the
+    /// prediction muscle-driven).
+    pub muscles: Option<MuscleSpec>,
     /// The task (needed for a prediction).
     pub task: Option<Task>,
     /// The mesh (needed for a prediction).
@@ -161,6 +167,16 @@ impl Study {
         Ok((task, mesh))
     }
 
+    /// The end postures, or a message saying the study has none.
+    pub fn postures(&self) -> Result<&Postures, String> {
+        self.postures.as_ref().ok_or_else(|| {
+            format!(
+                "{}: this needs [postures.initial] and [postures.final] sections",
+                self.source.display()
+            )
+        })
+    }
+
     /// The model file, resolved against the study file's folder.
     pub fn model_path(&self) -> PathBuf {
         match self.source.parent() {
@@ -191,7 +207,7 @@ method = "static"
     #[test]
     fn reads_postures_in_degrees_and_si() {
         let s = Study::parse(GOOD, "s.toml").unwrap();
-        let init = s.postures.get(Phase::Initial);
+        let init = s.postures.as_ref().unwrap().get(Phase::Initial);
         let locks = init.locks().unwrap();
         assert!(locks
             .iter()
@@ -200,7 +216,7 @@ method = "static"
             .iter()
             .any(|(k, v)| k == "knee_angle_l" && *v == -1.4835));
         assert_eq!(
-            s.postures.get(Phase::Final).method,
+            s.postures.as_ref().unwrap().get(Phase::Final).method,
             Some(upright_sim::Method::Static)
         );
     }
@@ -212,7 +228,13 @@ method = "static"
         assert!(e.contains("contact") && e.contains("line"), "{e}");
         let bad = GOOD.replace("\"-10deg\"", "\"-10 furlongs\"");
         let s = Study::parse(&bad, "s.toml").unwrap();
-        let e = s.postures.get(Phase::Final).locks().unwrap_err();
+        let e = s
+            .postures
+            .as_ref()
+            .unwrap()
+            .get(Phase::Final)
+            .locks()
+            .unwrap_err();
         assert!(e.contains("lumbar") && e.contains("furlongs"), "{e}");
     }
 }

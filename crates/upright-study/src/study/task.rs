@@ -1,7 +1,9 @@
 //! The task: how long the motion takes, what may differ at its end, how fast it may
 //! accelerate.
 
+use super::value::Quantity;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 
 /// Duration: a fixed number of seconds, or free within bounds.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -58,6 +60,20 @@ pub struct Task {
     /// the spheres of the contact-force constraints.
     #[serde(default)]
     pub planted: Vec<String>,
+    /// Start value of every coordinate, by name (muscle-driven predictions; at rest).
+    #[serde(default)]
+    pub initial: BTreeMap<String, Quantity>,
+    /// End value of every coordinate, by name (muscle-driven predictions; at rest).
+    #[serde(default, rename = "final")]
+    pub end: BTreeMap<String, Quantity>,
+    /// Activation and excitation of every muscle in the first guess (muscle-driven
+    /// predictions; default 0.1).
+    #[serde(default = "default_guess_activation")]
+    pub guess_activation: f64,
+}
+
+fn default_guess_activation() -> f64 {
+    0.1
 }
 
 fn default_max_acceleration() -> f64 {

@@ -1,0 +1,70 @@
+//! `upright bench squat`: the muscle-driven squat-to-stand of Moco's example
+//! (`studies/squat_to_stand_effort.toml`) from its first guess, at 25 and 50 mesh
+//! intervals (or `--intervals`), median of `--repeats` solves each; then the compliant
+//! variant (`studies/squat_to_stand_compliant.toml`) when it exists.
+
+use crate::bench::BenchArgs;
+use crate::predict::read_study;
+use crate::CliError;
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+use upright_study::muscle_predict::prepare_muscle;
+
+/// Moco 4.6's objective on the effort problem at 25 intervals (issue 6).
+const MOCO_OBJECTIVE: f64 = 0.40365;
+
+fn suite(path: &Path, meshes: &[usize], repeats: u32) -> Result<(), CliError> {
+    for &n in meshes {
+        let study = read_study(path, Some(n))?;
+        println!(
+            "{}: {n} intervals, Hermite-Simpson, tolerance {:e}, from the first guess; {repeats} solves",
+            path.display(),
+            study.solver.tolerance,
+        );
+        println!("| run | status | iterations | objective | vs Moco | total s | set-up s | derivatives s | solver s |");
+        println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|");
+        let mut totals = Vec::new();
+        for r in 0..repeats {
+            let begin = Instant::now();
+            let p = prepare_muscle(&study, &[])?;
+            let setup = begin.elapsed().as_secs_f64();
+            let s = p.solve(None, None)?;
+            let total = begin.elapsed().as_secs_f64();
+            println!(
+                "| {} | {} | {} | {:.6} | {:+.2} % | {:.2} | {:.2} | {:.2} | {:.2} |",
+                r + 1,
+                s.status,
+                s.iterations,
+                s.objective,
+                100.0 * (s.objective / MOCO_OBJECTIVE - 1.0),
+                total,
+                setup,
+                s.timings.evaluation_seconds,
+                s.timings.solver_seconds
+            );
+            totals.push(total);
+        }
+        totals.sort_by(f64::total_cmp);
+        println!("median total {:.2} s\n", totals[totals.len() / 2]);
+    }
+    Ok(())
+}
+
+/// Runs the suite from the repository root (the studies are read from `studies/`).
+pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
+    let meshes = match args.intervals {
+        Some(n) => vec![n],
+        None => vec![25, 50],
+    };
+    suite(
+        Path::new("studies/squat_to_stand_effort.toml"),
+        &meshes,
+        args.repeats,
+    )?;
+    let compliant = Path::new("studies/squat_to_stand_compliant.toml");
+    if compliant.exists() && !args.no_sweep {
+        suite(compliant, &meshes[..1], args.repeats)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

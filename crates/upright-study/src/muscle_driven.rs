@@ -1,0 +1,448 @@
+//! A muscle-driven model as an optimal control problem in implicit form.
+//!
+//! States: every generalised coordinate `q`, every speed `u`, every muscle's activation
+//! `a`, then the normalised tendon force `F̃ᵀ` of each muscle with an implicit compliant
+//! tendon. Controls: every muscle's excitation `e` (within its `[min_control,
+//! max_control]`), the model's coordinate actuators' controls, one acceleration `u̇` per
+//! coordinate, then `dF̃ᵀ/dt` of each compliant muscle (the last two are derivative
+//! controls, free at Hermite-Simpson midpoints).
+//!
+//! Dynamics: `q' = u`, `u' = u̇`, `a' = da/dt(e, a)` (De Groote et al. 2016),
+//! `F̃ᵀ' = dF̃ᵀ/dt`. Path constraints, to be enforced at midpoints too: per coordinate,
+//! inverse dynamics (gravity, contact, passive coordinate forces and actuators included)
+//! minus `Σ_m r_m F_m` (moment arm times tendon force) = 0; then per compliant muscle the
+//! fibre-tendon equilibrium residual = 0. One integrand: `Σ_c w_c |c|^p` over the
+//! excitations and actuator controls (MocoControlGoal).
+//!
+//! Muscle paths come through [`PathCache`]: computed once per point and lifted into the
+//! derivative scalars exactly (see [`crate::path_taylor`]).
+
+use crate::path_taylor::PathCache;
+use crate::torque_driven::Effort;
+use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use upright_model::muscle::{DeGrooteFregly, Tendon};
+use upright_model::Model;
+use upright_ocp::{Bounds, OcpFunctions, OcpSpec, Point, Scalar, Trajectory};
+
+/// Errors building the problem from a model.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum MuscleDrivenError {
+    /// The number of muscle property sets differs from the model's muscles.
+    #[error("model `{model}` has {expected} muscles but {found} muscle property sets were given")]
+    MuscleCount {
+        /// Model name.
+        model: String,
+        /// Muscles in the model.
+        expected: usize,
+        /// Property sets given.
+        found: usize,
+    },
+    /// A muscle's tendon model is not supported here.
+    #[error("muscle `{muscle}`: {what} is not supported by the muscle-driven problem; accepted: a rigid tendon (ignore_tendon_compliance) or an implicit compliant tendon, with activation dynamics")]
+    Unsupported {
+        /// Muscle name.
+        muscle: String,
+        /// What is not supported.
+        what: &'static str,
+    },
+    /// The model has no muscles.
+    #[error("model `{0}` has no muscles")]
+    NoMuscles(String),
+    /// Too many coordinates for the path expansion.
+    #[error("model `{model}` has {ndof} coordinates; muscle paths are expanded for at most 10")]
+    TooManyCoordinates {
+        /// Model name.
+        model: String,
+        /// Its coordinates.
+        ndof: usize,
+    },
+    /// A named control does not exist.
+    #[error("model `{model}` has no muscle or actuator named `{name}`; it has: {known}")]
+    UnknownControl {
+        /// Model name.
+        model: String,
+        /// The name asked for.
+        name: String,
+        /// The muscles and actuators it has.
+        known: String,
+    },
+}
+
+/// What the problem asks for, beyond the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MuscleTask {
+    /// Duration `(min, max)` in seconds (equal for a fixed duration).
+    pub duration: (f64, f64),
+    /// Start posture (every coordinate), at rest.
+    pub q_start: Vec<f64>,
+    /// End posture (every coordinate), at rest.
+    pub q_end: Vec<f64>,
+    /// Path bounds per coordinate (model order).
+    pub coordinate_bounds: Vec<Bounds>,
+    /// Bound on every acceleration (rad/s² or m/s²).
+    pub max_acceleration: f64,
+    /// Weight of the control effort.
+    pub effort_weight: f64,
+}
+
+/// The problem's functions.
+#[derive(Debug, Clone)]
+pub struct MuscleDriven {
+    model: Model,
+    muscles: Vec<DeGrooteFregly>,
+    /// Muscles (indices) with an implicit compliant tendon, in state order.
+    compliant: Vec<usize>,
+    effort: Effort,
+    paths: PathCache,
+}
+
+/// One point's muscle quantities in `f64`, for outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MusclePoint {
+    /// Tendon force per muscle (N).
+    pub tendon_force: Vec<f64>,
+    /// Moment arms `[muscle][dof]` (m).
+    pub moment_arms: Vec<Vec<f64>>,
+    /// Normalised fibre length per muscle.
+    pub normalized_fiber_length: Vec<f64>,
+    /// Normalised fibre velocity per muscle.
+    pub normalized_fiber_velocity: Vec<f64>,
+    /// Active fibre force per muscle (N).
+    pub active_fiber_force: Vec<f64>,
+    /// Passive fibre force per muscle (N).
+    pub passive_fiber_force: Vec<f64>,
+    /// Inverse dynamics: generalised force each coordinate needs from muscles and
+    /// actuators (N·m or N; gravity, contact and passive forces included).
+    pub inverse_dynamics: Vec<f64>,
+}
+
+impl MuscleDriven {
+    /// Binds `model` with one set of DGF properties per muscle (model order, already
+    /// validated), the effort's per-control weights by name (default 1) and exponent.
+    pub fn new(
+        model: Model,
+        muscles: Vec<DeGrooteFregly>,
+        control_weights: &[(String, f64)],
+        exponent: f64,
+    ) -> Result<Self, MuscleDrivenError> {
+        if model.muscles.is_empty() {
+            return Err(MuscleDrivenError::NoMuscles(model.name.clone()));
+        }
+        if muscles.len() != model.muscles.len() {
+            return Err(MuscleDrivenError::MuscleCount {
+                model: model.name.clone(),
+                expected: model.muscles.len(),
+                found: muscles.len(),
+            });
+        }
+        if model.ndof() > 10 {
+            return Err(MuscleDrivenError::TooManyCoordinates {
+                model: model.name.clone(),
+                ndof: model.ndof(),
+            });
+        }
+        let mut compliant = Vec::new();
+        for (k, (m, p)) in model.muscles.iter().zip(&muscles).enumerate() {
+            if p.ignore_activation_dynamics {
+                return Err(MuscleDrivenError::Unsupported {
+                    muscle: m.name.clone(),
+                    what: "ignore_activation_dynamics",
+                });
+            }
+            match p.tendon() {
+                Tendon::Rigid => {}
+                Tendon::Implicit => compliant.push(k),
+                Tendon::Explicit => {
+                    return Err(MuscleDrivenError::Unsupported {
+                        muscle: m.name.clone(),
+                        what: "an explicit compliant tendon",
+                    })
+                }
+            }
+        }
+        let names = control_names(&model);
+        let mut weights = vec![1.0; names.len()];
+        for (name, w) in control_weights {
+            let Some(i) = names.iter().position(|n| n == name) else {
+                return Err(MuscleDrivenError::UnknownControl {
+                    model: model.name.clone(),
+                    name: name.clone(),
+                    known: names.join(", "),
+                });
+            };
+            weights[i] = *w;
+        }
+        Ok(Self {
+            model,
+            muscles,
+            compliant,
+            effort: Effort { weights, exponent },
+            paths: PathCache::default(),
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The muscles' properties as the problem uses them (model order).
+    pub fn muscles(&self) -> &[DeGrooteFregly] {
+        &self.muscles
+    }
+
+    /// Muscles with an implicit compliant tendon (indices, in state order).
+    pub fn compliant(&self) -> &[usize] {
+        &self.compliant
+    }
+
+    /// Number of controls entering the effort (excitations, then actuators).
+    fn n_effort(&self) -> usize {
+        self.model.muscles.len() + self.model.actuators.len()
+    }
+
+    /// The description: start and end at rest at the task's postures, coordinate path
+    /// bounds, activations within the excitation bounds (free at the start), normalised
+    /// tendon forces within [0, 5], accelerations within `±max_acceleration`, the
+    /// residuals as path constraints and the effort integral.
+    pub fn spec(&self, task: &MuscleTask) -> OcpSpec {
+        let m = &self.model;
+        let names = m.dof_names();
+        let (dmin, dmax) = task.duration;
+        let mut s = OcpSpec::new(0.0, dmax);
+        if dmax > dmin {
+            s = s.free_final_time(Bounds::new(dmin, dmax));
+        }
+        for (i, n) in names.iter().enumerate() {
+            s = s
+                .state(&format!("{n}/value"), task.coordinate_bounds[i])
+                .initial(Bounds::fixed(task.q_start[i]))
+                .r#final(Bounds::fixed(task.q_end[i]));
+        }
+        for n in &names {
+            s = s
+                .state(&format!("{n}/speed"), Bounds::free())
+                .initial(Bounds::fixed(0.0))
+                .r#final(Bounds::fixed(0.0));
+        }
+        for (mu, p) in m.muscles.iter().zip(&self.muscles) {
+            s = s.state(
+                &format!("{}/activation", mu.name),
+                Bounds::new(p.min_control, p.max_control),
+            );
+        }
+        for &k in &self.compliant {
+            s = s.state(
+                &format!("{}/normalized_tendon_force", m.muscles[k].name),
+                Bounds::new(0.0, 5.0),
+            );
+        }
+        for (mu, p) in m.muscles.iter().zip(&self.muscles) {
+            s = s.control(&mu.name, Bounds::new(p.min_control, p.max_control));
+        }
+        for a in &m.actuators {
+            s = s.control(&a.name, Bounds::new(a.control_range[0], a.control_range[1]));
+        }
+        for n in &names {
+            s = s.derivative_control(
+                &format!("{n}/accel"),
+                Bounds::symmetric(task.max_acceleration),
+            );
+        }
+        for &k in &self.compliant {
+            s = s.derivative_control(
+                &format!("{}/normalized_tendon_force_derivative", m.muscles[k].name),
+                Bounds::symmetric(100.0),
+            );
+        }
+        for n in &names {
+            s = s.path_constraint(&format!("{n}/residual"), Bounds::fixed(0.0));
+        }
+        for &k in &self.compliant {
+            s = s.path_constraint(
+                &format!("{}/equilibrium_residual", m.muscles[k].name),
+                Bounds::fixed(0.0),
+            );
+        }
+        s.integral_cost("control_effort", task.effort_weight)
+    }
+
+    /// A guess from coordinates `q[i]` at `times[i]`: speeds and accelerations by central
+    /// differences; activations and excitations all `activation`; normalised tendon
+    /// forces at fibre-tendon equilibrium (0.1 where there is none).
+    pub fn guess(&self, times: &[f64], q: &[Vec<f64>], activation: f64) -> Trajectory {
+        let m = &self.model;
+        let n = m.ndof();
+        let k = times.len();
+        let diff = |rows: &[Vec<f64>], i: usize| -> Vec<f64> {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(k - 1));
+            let dt = times[b] - times[a];
+            (0..n)
+                .map(|j| {
+                    if dt > 0.0 {
+                        (rows[b][j] - rows[a][j]) / dt
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        };
+        let u: Vec<Vec<f64>> = (0..k).map(|i| diff(q, i)).collect();
+        let udot: Vec<Vec<f64>> = (0..k).map(|i| diff(&u, i)).collect();
+        let mut states = Vec::with_capacity(k);
+        let mut controls = Vec::with_capacity(k);
+        for i in 0..k {
+            let mut x = q[i].clone();
+            x.extend_from_slice(&u[i]);
+            let act: Vec<f64> = self
+                .muscles
+                .iter()
+                .map(|p| activation.clamp(p.min_control, p.max_control))
+                .collect();
+            x.extend_from_slice(&act);
+            if !self.compliant.is_empty() {
+                let pv = upright_model::path::PathValues::new(m, &q[i], &u[i]);
+                for &c in &self.compliant {
+                    let f = self.muscles[c]
+                        .equilibrium_normalized_tendon_force(pv.lengths[c], pv.speeds[c], act[c])
+                        .unwrap_or(0.1);
+                    x.push(f);
+                }
+            }
+            let mut c = act.clone();
+            c.extend(m.actuators.iter().map(|_| 0.0));
+            c.extend_from_slice(&udot[i]);
+            c.extend(self.compliant.iter().map(|_| 0.0));
+            states.push(x);
+            controls.push(c);
+        }
+        Trajectory {
+            times: times.to_vec(),
+            states,
+            controls,
+            parameters: Vec::new(),
+        }
+    }
+
+    /// Muscle outputs and inverse dynamics at one point (state `x`, control `c` as laid
+    /// out by [`MuscleDriven::spec`]).
+    pub fn point(&self, x: &[f64], c: &[f64]) -> MusclePoint {
+        let n = self.model.ndof();
+        let nm = self.model.muscles.len();
+        let na = self.model.actuators.len();
+        let (q, u) = (&x[..n], &x[n..2 * n]);
+        let pv = upright_model::path::PathValues::new(&self.model, q, u);
+        let udot = &c[nm + na..nm + na + n];
+        let id = inverse_dynamics(&self.model, q, u, udot, None, ForceSet::default());
+        let mut out = MusclePoint {
+            tendon_force: Vec::with_capacity(nm),
+            moment_arms: pv.moment_arms.clone(),
+            normalized_fiber_length: Vec::with_capacity(nm),
+            normalized_fiber_velocity: Vec::with_capacity(nm),
+            active_fiber_force: Vec::with_capacity(nm),
+            passive_fiber_force: Vec::with_capacity(nm),
+            inverse_dynamics: id.generalized_forces,
+        };
+        for k in 0..nm {
+            let o = self.muscle_outputs(k, pv.lengths[k], pv.speeds[k], x, c);
+            out.tendon_force.push(o.tendon_force);
+            out.normalized_fiber_length.push(o.normalized_fiber_length);
+            out.normalized_fiber_velocity
+                .push(o.normalized_fiber_velocity);
+            out.active_fiber_force.push(o.active_fiber_force);
+            out.passive_fiber_force.push(o.passive_fiber_force);
+        }
+        out
+    }
+
+    /// Muscle `k`'s outputs for path `length` and `speed` at state `x`, control `c`.
+    fn muscle_outputs<S: Scalar>(
+        &self,
+        k: usize,
+        length: S,
+        speed: S,
+        x: &[S],
+        c: &[S],
+    ) -> upright_model::muscle::MuscleOutputs<S> {
+        let n = self.model.ndof();
+        let nm = self.model.muscles.len();
+        let na = self.model.actuators.len();
+        let p = &self.muscles[k];
+        let a = x[2 * n + k];
+        match self.compliant.iter().position(|&i| i == k) {
+            None => p.rigid_tendon(length, speed, a),
+            Some(j) => p.implicit_tendon(length, speed, a, x[2 * n + nm + j], c[nm + na + n + j]),
+        }
+    }
+}
+
+/// The names of the effort's controls: muscles, then actuators.
+fn control_names(model: &Model) -> Vec<String> {
+    model
+        .muscles
+        .iter()
+        .map(|m| m.name.clone())
+        .chain(model.actuators.iter().map(|a| a.name.clone()))
+        .collect()
+}
+
+impl OcpFunctions for MuscleDriven {
+    fn dynamics<S: Scalar>(&self, p: &Point<'_, S>, xdot: &mut [S]) {
+        let n = self.model.ndof();
+        let nm = self.model.muscles.len();
+        let na = self.model.actuators.len();
+        xdot[..n].copy_from_slice(&p.x[n..2 * n]);
+        xdot[n..2 * n].copy_from_slice(&p.u[nm + na..nm + na + n]);
+        for (k, m) in self.muscles.iter().enumerate() {
+            xdot[2 * n + k] = m.activation_derivative(p.u[k], p.x[2 * n + k]);
+        }
+        let nc = self.compliant.len();
+        xdot[2 * n + nm..2 * n + nm + nc].copy_from_slice(&p.u[nm + na + n..nm + na + n + nc]);
+    }
+
+    fn path_constraints<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
+        let n = self.model.ndof();
+        let nm = self.model.muscles.len();
+        let na = self.model.actuators.len();
+        let (q, u) = (&p.x[..n], &p.x[n..2 * n]);
+        let id = inverse_dynamics(
+            &self.model,
+            q,
+            u,
+            &p.u[nm + na..nm + na + n],
+            Some(&p.u[nm..nm + na]),
+            ForceSet::default(),
+        );
+        out[..n].copy_from_slice(&id.generalized_forces);
+        let Some(paths) = self.paths.paths(&self.model, q, u) else {
+            out.iter_mut().for_each(|o| *o = S::cst(f64::NAN));
+            return;
+        };
+        let mut j = 0;
+        for k in 0..nm {
+            let o = self.muscle_outputs(k, paths.lengths[k], paths.speeds[k], p.x, p.u);
+            for (d, r) in out[..n].iter_mut().enumerate() {
+                *r -= paths.moment_arms[k][d] * o.tendon_force;
+            }
+            if self.compliant.get(j) == Some(&k) {
+                out[n + j] = o.equilibrium_residual;
+                j += 1;
+            }
+        }
+    }
+
+    fn integrands<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
+        let e = &self.effort;
+        out[0] = p.u[..self.n_effort()]
+            .iter()
+            .zip(&e.weights)
+            .fold(S::cst(0.0), |a, (&c, &w)| {
+                let sq = c * c;
+                a + if e.exponent == 2.0 {
+                    sq * w
+                } else {
+                    sq.powf(0.5 * e.exponent) * w
+                }
+            });
+    }
+}

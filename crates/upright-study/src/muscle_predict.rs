@@ -1,0 +1,232 @@
+//! A study with a `[muscles]` section turned into a solvable muscle-driven prediction:
+//! parameters applied, muscles converted and changed, end values and bounds read,
+//! problem transcribed, first guess built.
+
+use crate::muscle_driven::{MuscleDriven, MuscleTask};
+use crate::study::{Constraint, Goal, Study};
+use upright_model::{read_file, Model, ReadOptions};
+use upright_ocp::{
+    Bounds, MidpointControls, Ocp, Progress, Solution, SolverSettings, Trajectory, Transcription,
+    TranscriptionSettings,
+};
+
+/// Everything needed to solve one muscle-driven prediction and write its results.
+pub struct MusclePrepared {
+    /// The study with its parameters applied.
+    pub study: Study,
+    /// The parameters applied (name, SI value), in order.
+    pub parameters: Vec<(String, f64)>,
+    /// The model as read.
+    pub model: Model,
+    /// The problem's functions (muscle properties as used).
+    pub functions: MuscleDriven,
+    /// The task handed to the problem.
+    pub task: MuscleTask,
+    /// The transcribed problem.
+    pub transcription: Transcription<MuscleDriven>,
+    /// The first guess.
+    pub guess: Trajectory,
+    /// Solver settings.
+    pub settings: SolverSettings,
+}
+
+/// Every coordinate's value from `map` (key `what`, e.g. `task.initial`), in model order.
+fn end_values(
+    model: &Model,
+    map: &std::collections::BTreeMap<String, crate::study::Quantity>,
+    what: &str,
+) -> Result<Vec<f64>, String> {
+    let names = model.dof_names();
+    for k in map.keys() {
+        if !names.contains(&k.as_str()) {
+            return Err(format!(
+                "`{what}.{k}`: model `{}` has no coordinate `{k}`; accepted: {}",
+                model.name,
+                names.join(", ")
+            ));
+        }
+    }
+    names
+        .iter()
+        .map(|n| {
+            map.get(*n)
+                .ok_or_else(|| {
+                    format!(
+                        "`{what}` must give every coordinate; `{n}` is missing (coordinates: {})",
+                        names.join(", ")
+                    )
+                })
+                .and_then(|q| q.si(&format!("{what}.{n}")))
+        })
+        .collect()
+}
+
+/// Applies `parameters` to `study` (which must have a `[muscles]` section) and builds
+/// the problem; every message names the study file and what is wrong.
+pub fn prepare_muscle(
+    study: &Study,
+    parameters: &[(String, f64)],
+) -> Result<MusclePrepared, String> {
+    let file = study.source.display().to_string();
+    let mut study = study.clone();
+    for (k, v) in parameters {
+        study
+            .set_parameter(k, *v)
+            .map_err(|e| format!("{file}: {e}"))?;
+    }
+    let spec = study
+        .muscles
+        .clone()
+        .ok_or_else(|| format!("{file}: a muscle-driven prediction needs a [muscles] section"))?;
+    let (task_spec, mesh) = study.check_prediction()?;
+    let (task_spec, mesh) = (task_spec.clone(), mesh.clone());
+    if study.prosthesis.is_some() {
+        return Err(format!(
+            "{file}: [prosthesis] is not supported in a muscle-driven prediction yet"
+        ));
+    }
+    let model = read_file(study.model_path(), ReadOptions::default()).map_err(|e| e.to_string())?;
+    let muscles = spec.apply(&model).map_err(|e| format!("{file}: {e}"))?;
+    let q_start = end_values(&model, &task_spec.initial, "task.initial")
+        .map_err(|e| format!("{file}: {e}"))?;
+    let q_end =
+        end_values(&model, &task_spec.end, "task.final").map_err(|e| format!("{file}: {e}"))?;
+    let ga = task_spec.guess_activation;
+    if !(0.0..=1.0).contains(&ga) {
+        return Err(format!(
+            "{file}: `task.guess_activation` = {ga}: accepted a number in [0, 1]"
+        ));
+    }
+    let mut coordinate_bounds: Vec<Bounds> = model
+        .dofs()
+        .iter()
+        .map(|&c| Bounds::new(model.coordinates[c].range[0], model.coordinates[c].range[1]))
+        .collect();
+    for (i, c) in study.constraints.iter().enumerate() {
+        let key = format!("{file}: constraints[{i}]");
+        match c {
+            Constraint::ContactForce { .. } => {
+                return Err(format!(
+                    "{key}: contact-force constraints are not supported in a muscle-driven prediction yet; accepted: coordinate-bounds"
+                ))
+            }
+            Constraint::CoordinateBounds {
+                coordinate,
+                min,
+                max,
+            } => {
+                let d = model.dof_index(coordinate).ok_or_else(|| {
+                    format!(
+                        "{key}: model `{}` has no coordinate `{coordinate}`; it has: {}",
+                        model.name,
+                        model.dof_names().join(", ")
+                    )
+                })?;
+                let b = coordinate_bounds[d];
+                let lo = min.as_ref().map(|q| q.si("min")).transpose();
+                let hi = max.as_ref().map(|q| q.si("max")).transpose();
+                let lo = lo.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.lower);
+                let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.upper);
+                coordinate_bounds[d] = Bounds::new(lo, hi);
+            }
+        }
+    }
+    for (i, n) in model.dof_names().iter().enumerate() {
+        let b = coordinate_bounds[i];
+        for (what, v) in [("task.initial", q_start[i]), ("task.final", q_end[i])] {
+            if v < b.lower || v > b.upper {
+                return Err(format!(
+                    "{file}: `{what}.{n}` = {v} lies outside the coordinate's bounds [{}, {}]",
+                    b.lower, b.upper
+                ));
+            }
+        }
+    }
+    let mut effort_weight = 0.0;
+    let mut control_weights = Vec::new();
+    let mut exponent = 2.0;
+    for (i, g) in study.goals.iter().enumerate() {
+        match g {
+            Goal::ControlEffort {
+                weight,
+                exponent: p,
+                weights,
+            } => {
+                effort_weight += weight;
+                exponent = *p;
+                control_weights = weights.iter().map(|(k, v)| (k.clone(), *v)).collect();
+            }
+            Goal::SquaredAccelerations { .. } => {
+                return Err(format!(
+                    "{file}: goals[{i}] (squared-accelerations) is not supported in a muscle-driven prediction yet; accepted: control-effort"
+                ))
+            }
+        }
+    }
+    let functions = MuscleDriven::new(model.clone(), muscles, &control_weights, exponent)
+        .map_err(|e| format!("{file}: {e}"))?;
+    let (dmin, dmax, dguess) = task_spec
+        .duration
+        .range()
+        .map_err(|e| format!("{file}: {e}"))?;
+    let task = MuscleTask {
+        duration: (dmin, dmax),
+        q_start: q_start.clone(),
+        q_end: q_end.clone(),
+        coordinate_bounds,
+        max_acceleration: task_spec.max_acceleration,
+        effort_weight,
+    };
+    let ocp_spec = functions.spec(&task);
+    let mut ts = TranscriptionSettings::new(mesh.scheme(), mesh.intervals);
+    ts.midpoint_controls = MidpointControls::Interpolated;
+    ts.path_constraints_at_midpoints = true;
+    let ocp = Ocp::new(ocp_spec, functions.clone()).map_err(|e| format!("{file}: {e}"))?;
+    let transcription = Transcription::new(ocp, ts).map_err(|e| format!("{file}: {e}"))?;
+    let rows = 2 * mesh.intervals + 1;
+    let mut times = Vec::with_capacity(rows);
+    let mut qs = Vec::with_capacity(rows);
+    for r in 0..rows {
+        let f = r as f64 / (rows - 1) as f64;
+        times.push(f * dguess);
+        qs.push(
+            q_start
+                .iter()
+                .zip(&q_end)
+                .map(|(a, b)| a + (b - a) * f)
+                .collect::<Vec<f64>>(),
+        );
+    }
+    let guess = functions.guess(&times, &qs, ga);
+    let settings = study.solver.settings();
+    Ok(MusclePrepared {
+        parameters: parameters.to_vec(),
+        study,
+        model,
+        functions,
+        task,
+        transcription,
+        guess,
+        settings,
+    })
+}
+
+impl MusclePrepared {
+    /// Solves from the first guess, or from `start` (primal only).
+    pub fn solve(
+        &self,
+        start: Option<&Trajectory>,
+        progress: Option<Progress<'_>>,
+    ) -> Result<Solution, String> {
+        let t = &self.transcription;
+        let x = t
+            .initial_point(start.unwrap_or(&self.guess))
+            .map_err(|e| e.to_string())?;
+        let start = upright_ocp::NlpStart {
+            x,
+            multipliers: None,
+        };
+        t.solve_from(&start, &self.settings, progress, 0.0)
+            .map_err(|e| e.to_string())
+    }
+}

@@ -1,0 +1,241 @@
+//! The result folder of one muscle-driven prediction: `solution.sto` (MocoTrajectory
+//! layout, states and controls named as Moco names them), `timeseries.csv` (angles,
+//! per-muscle activation, tendon force and moment about each coordinate, total joint
+//! moments) and `summary.json`.
+//!
+//! Columns of `solution.sto`: states `/jointset/<joint>/<coordinate>/value` and `/speed`
+//! (independent coordinates, then coupled ones computed from them),
+//! `/forceset/<muscle>/activation`, `/forceset/<muscle>/normalized_tendon_force`
+//! (implicit compliant tendons); controls `/forceset/<muscle>` (excitations) and
+//! `/forceset/<actuator>`; derivatives `/jointset/.../accel` and
+//! `/forceset/<muscle>/implicitderiv_normalized_tendon_force`.
+
+use crate::muscle_predict::MusclePrepared;
+use crate::output::layout::coordinate_path;
+use crate::output::{Block, MocoTable, RunInfo, Summary};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+use upright_model::dynamics::expand;
+use upright_ocp::{Solution, Trajectory};
+
+/// Writes the three files of `solution` into `dir` (created) and returns the summary.
+pub fn write_muscle_results(
+    dir: &Path,
+    prepared: &MusclePrepared,
+    solution: &Solution,
+) -> Result<Summary, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    let traj = solution.reached();
+    let meta = vec![
+        ("status".to_string(), solution.status.to_string()),
+        ("objective".to_string(), format!("{:e}", solution.objective)),
+    ];
+    let table = sto_table(prepared, traj, &meta);
+    table
+        .write(&dir.join("solution.sto"))
+        .map_err(|e| e.to_string())?;
+    let csv = timeseries_csv(prepared, traj);
+    let path = dir.join("timeseries.csv");
+    std::fs::write(&path, csv).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    let m = &prepared.model;
+    let mut summary = Summary {
+        status: solution.status.to_string(),
+        converged: solution.converged(),
+        iterations: solution.iterations,
+        objective: solution.objective,
+        goals: solution
+            .terms
+            .iter()
+            .map(|t| (t.name.clone(), t.weighted))
+            .collect(),
+        solve_seconds: solution.timings.total_seconds,
+        nlp: crate::output::summary::NlpSize {
+            variables: solution.nlp_variables,
+            constraints: solution.nlp_constraints,
+        },
+        body_weight_newtons: m.total_mass() * m.gravity.norm(),
+        seat_off_time: None,
+        peaks: BTreeMap::new(),
+        parameters: prepared.parameters.iter().cloned().collect(),
+        worst_violations: solution
+            .worst_violations
+            .iter()
+            .map(|v| crate::output::summary::WorstViolation {
+                description: v.description.clone(),
+                time: v.time,
+                amount: v.amount,
+            })
+            .collect(),
+        run: None,
+    };
+    let model_file = prepared.study.model_path();
+    let model_file = std::fs::canonicalize(&model_file).unwrap_or(model_file);
+    summary.run = Some(RunInfo {
+        study_file: prepared.study.source.display().to_string(),
+        model_file: model_file.display().to_string(),
+        sides: Vec::new(),
+        backend: solution.backend.clone(),
+        backend_status: solution.backend_status.clone(),
+        transcription: solution.scheme.name().to_string(),
+        intervals: solution.intervals,
+        tolerance: prepared.settings.tolerance,
+        max_violation: solution.max_violation,
+        setup_seconds: solution.timings.setup_seconds,
+        evaluation_seconds: solution.timings.evaluation_seconds,
+        solver_seconds: solution.timings.solver_seconds,
+    });
+    summary
+        .write(&dir.join("summary.json"))
+        .map_err(|e| e.to_string())?;
+    Ok(summary)
+}
+
+/// The MocoTrajectory table of `traj`.
+pub fn sto_table(
+    prepared: &MusclePrepared,
+    traj: &Trajectory,
+    metadata: &[(String, String)],
+) -> MocoTable {
+    let m = &prepared.model;
+    let f = &prepared.functions;
+    let n = m.ndof();
+    let nm = m.muscles.len();
+    let na = m.actuators.len();
+    let nc = f.compliant().len();
+    let paths: Vec<String> = m.dofs().iter().map(|&c| coordinate_path(m, c)).collect();
+    let dependent: Vec<(usize, String)> = (0..m.coordinates.len())
+        .filter(|c| !m.dofs().contains(c))
+        .map(|c| (c, coordinate_path(m, c)))
+        .collect();
+    let mut states: Vec<String> = paths.iter().map(|p| format!("{p}/value")).collect();
+    states.extend(paths.iter().map(|p| format!("{p}/speed")));
+    states.extend(
+        m.muscles
+            .iter()
+            .map(|mu| format!("/forceset/{}/activation", mu.name)),
+    );
+    states.extend(
+        f.compliant()
+            .iter()
+            .map(|&k| format!("/forceset/{}/normalized_tendon_force", m.muscles[k].name)),
+    );
+    states.extend(dependent.iter().map(|(_, p)| format!("{p}/value")));
+    states.extend(dependent.iter().map(|(_, p)| format!("{p}/speed")));
+    let mut controls: Vec<String> = m
+        .muscles
+        .iter()
+        .map(|mu| format!("/forceset/{}", mu.name))
+        .collect();
+    controls.extend(m.actuators.iter().map(|a| format!("/forceset/{}", a.name)));
+    let mut derivatives: Vec<String> = paths.iter().map(|p| format!("{p}/accel")).collect();
+    derivatives.extend(f.compliant().iter().map(|&k| {
+        format!(
+            "/forceset/{}/implicitderiv_normalized_tendon_force",
+            m.muscles[k].name
+        )
+    }));
+    derivatives.extend(dependent.iter().map(|(_, p)| format!("{p}/accel")));
+    let mut table = MocoTable::default();
+    table.set_block(Block::States, states);
+    table.set_block(Block::Controls, controls);
+    table.set_block(Block::Derivatives, derivatives);
+    table.metadata = metadata.to_vec();
+    table.times = traj.times.clone();
+    for (x, c) in traj.states.iter().zip(&traj.controls) {
+        let (q, u) = (&x[..n], &x[n..2 * n]);
+        let udot = &c[nm + na..nm + na + n];
+        let full = expand(m, q, u, udot);
+        let mut row = x[..2 * n + nm + nc].to_vec();
+        row.extend(dependent.iter().map(|&(d, _)| full.q[d]));
+        row.extend(dependent.iter().map(|&(d, _)| full.qd[d]));
+        row.extend_from_slice(&c[..nm + na]);
+        row.extend_from_slice(udot);
+        row.extend_from_slice(&c[nm + na + n..nm + na + n + nc]);
+        row.extend(dependent.iter().map(|&(d, _)| full.qdd[d]));
+        table.rows.push(row);
+    }
+    table
+}
+
+/// `timeseries.csv`: time; every coordinate in degrees (rotations) or metres; per
+/// muscle its excitation, activation, tendon force (N), normalised fibre length and
+/// moment about each coordinate (N·m); per coordinate the total muscle (and actuator)
+/// moment and the inverse-dynamics moment it must equal.
+pub fn timeseries_csv(prepared: &MusclePrepared, traj: &Trajectory) -> String {
+    use upright_model::coordinate::MotionType;
+    let m = &prepared.model;
+    let f = &prepared.functions;
+    let n = m.ndof();
+    let nm = m.muscles.len();
+    let na = m.actuators.len();
+    let dofs = m.dof_names();
+    let rotational: Vec<bool> = m
+        .dofs()
+        .iter()
+        .map(|&c| m.coordinates[c].motion != MotionType::Translational)
+        .collect();
+    let mut head = vec!["time_s".to_string()];
+    for (d, r) in dofs.iter().zip(&rotational) {
+        head.push(if *r {
+            format!("{d}_deg")
+        } else {
+            format!("{d}_m")
+        });
+    }
+    for mu in &m.muscles {
+        let name = &mu.name;
+        head.push(format!("{name}_excitation"));
+        head.push(format!("{name}_activation"));
+        head.push(format!("{name}_tendon_force_N"));
+        head.push(format!("{name}_normalized_fiber_length"));
+        for d in &dofs {
+            head.push(format!("{name}_moment_{d}_Nm"));
+        }
+    }
+    for d in &dofs {
+        head.push(format!("{d}_muscle_moment_Nm"));
+    }
+    for d in &dofs {
+        head.push(format!("{d}_inverse_dynamics_moment_Nm"));
+    }
+    let mut out = head.join(",");
+    out.push('\n');
+    for ((t, x), c) in traj.times.iter().zip(&traj.states).zip(&traj.controls) {
+        let p = f.point(x, c);
+        let mut row: Vec<f64> = vec![*t];
+        for (j, r) in rotational.iter().enumerate() {
+            row.push(if *r { x[j].to_degrees() } else { x[j] });
+        }
+        let mut total = vec![0.0; n];
+        for k in 0..nm {
+            row.push(c[k]);
+            row.push(x[2 * n + k]);
+            row.push(p.tendon_force[k]);
+            row.push(p.normalized_fiber_length[k]);
+            for (j, tot) in total.iter_mut().enumerate() {
+                let moment = p.moment_arms[k][j] * p.tendon_force[k];
+                *tot += moment;
+                row.push(moment);
+            }
+        }
+        // Actuators add their generalised force to the coordinate they drive.
+        for (a, &u) in m.actuators.iter().zip(&c[nm..nm + na]) {
+            if let Some(d) = m.dofs().iter().position(|&cc| cc == a.coordinate) {
+                total[d] += a.force(u);
+            }
+        }
+        row.extend_from_slice(&total);
+        row.extend_from_slice(&p.inverse_dynamics);
+        let mut line = String::new();
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            let _ = write!(line, "{v}");
+        }
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}

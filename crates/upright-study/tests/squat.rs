@@ -1,0 +1,181 @@
+//! The muscle-driven squat-to-stand (Moco's example problem) on a coarse mesh:
+//! convergence, end conditions, and the residuals checked again from the files written
+//! (muscle forces × moment arms against inverse dynamics); bad `[muscles]` settings are
+//! errors naming the file, the key and what is accepted.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use upright_study::muscle_predict::prepare_muscle;
+use upright_study::muscle_results::write_muscle_results;
+use upright_study::output::{Block, MocoTable, Summary};
+use upright_study::study::Study;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+}
+
+fn shared_model_present() -> bool {
+    repo("../shared/models/squatToStand_3dof9musc.osim").exists()
+}
+
+/// Columns of a CSV file by header name.
+fn read_csv(path: &Path) -> HashMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut cols: HashMap<String, Vec<f64>> = header.iter().map(|h| (h.clone(), vec![])).collect();
+    for l in lines {
+        for (h, v) in header.iter().zip(l.split(',')) {
+            cols.get_mut(h).unwrap().push(v.parse().unwrap());
+        }
+    }
+    cols
+}
+
+#[test]
+fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
+    if !shared_model_present() {
+        eprintln!("shared squat model not found; skipped");
+        return;
+    }
+    let mut study = Study::read(&repo("studies/squat_to_stand_effort.toml")).unwrap();
+    study.mesh.as_mut().unwrap().intervals = 8;
+    let p = prepare_muscle(&study, &[]).unwrap();
+    let sol = p.solve(None, None).unwrap();
+    assert!(
+        sol.converged(),
+        "status {} after {} iterations",
+        sol.status,
+        sol.iterations
+    );
+    let dir = std::env::temp_dir().join(format!("upright-squat-test-{}", std::process::id()));
+    write_muscle_results(&dir, &p, &sol).unwrap();
+    let back = Summary::read(&dir.join("summary.json")).unwrap();
+    assert!(back.converged);
+    assert!(back.objective > 0.0 && back.objective.is_finite());
+    assert!(back.goals.contains_key("control_effort"));
+    assert_eq!(back.nlp.variables, p.transcription.num_variables());
+
+    // solution.sto: Moco's names, ends at rest at the task's postures.
+    let table = MocoTable::read(&dir.join("solution.sto")).unwrap();
+    let states = table.block(Block::States);
+    assert!(states.contains(&"/forceset/soleus_r/activation".to_string()));
+    assert!(states.contains(&"/jointset/knee_r/knee_angle_r/value".to_string()));
+    assert!(states.contains(&"/jointset/patellofemoral_r/knee_angle_r_beta/value".to_string()));
+    assert_eq!(table.block(Block::Controls).len(), 9);
+    assert!(table
+        .block(Block::Controls)
+        .contains(&"/forceset/soleus_r".to_string()));
+    let col = |name: &str| table.column(Block::States, name).unwrap();
+    let last = table.rows.len() - 1;
+    for (name, start, end) in [
+        ("/jointset/hip_r/hip_flexion_r/value", -2.0, 0.0),
+        ("/jointset/knee_r/knee_angle_r/value", -2.0, 0.0),
+        ("/jointset/ankle_r/ankle_angle_r/value", -0.5, 0.0),
+    ] {
+        assert!((table.rows[0][col(name)] - start).abs() < 1e-9, "{name}");
+        assert!((table.rows[last][col(name)] - end).abs() < 1e-9, "{name}");
+    }
+    for c in [
+        "hip_r/hip_flexion_r",
+        "knee_r/knee_angle_r",
+        "ankle_r/ankle_angle_r",
+    ] {
+        let s = col(&format!("/jointset/{c}/speed"));
+        assert!(table.rows[0][s].abs() < 1e-9 && table.rows[last][s].abs() < 1e-9);
+    }
+    for (j, name) in table.block(Block::Controls).iter().enumerate() {
+        let start = table.block(Block::States).len();
+        for row in &table.rows {
+            let e = row[start + j];
+            assert!((-1e-8..=1.0 + 1e-8).contains(&e), "{name} = {e}");
+        }
+    }
+
+    // timeseries.csv: Σ (moment arm × tendon force) equals inverse dynamics at every
+    // grid point, and the per-muscle moments add up to the totals.
+    let csv = read_csv(&dir.join("timeseries.csv"));
+    assert!(csv.contains_key("soleus_r_activation"));
+    let muscles: Vec<String> = p.model.muscles.iter().map(|m| m.name.clone()).collect();
+    for d in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"] {
+        let total = &csv[&format!("{d}_muscle_moment_Nm")];
+        let id = &csv[&format!("{d}_inverse_dynamics_moment_Nm")];
+        let peak = id.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        assert!(peak > 1.0, "{d}: the motion needs a moment");
+        for (i, (a, b)) in total.iter().zip(id).enumerate() {
+            assert!(
+                (a - b).abs() < 1e-3 * (1.0 + peak),
+                "{d} at row {i}: muscles give {a} N·m, inverse dynamics needs {b}"
+            );
+            let sum: f64 = muscles
+                .iter()
+                .map(|m| csv[&format!("{m}_moment_{d}_Nm")][i])
+                .sum();
+            assert!((sum - a).abs() < 1e-9 * (1.0 + a.abs()));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn study_with(muscles: &str) -> Result<(), String> {
+    let text = std::fs::read_to_string(repo("studies/squat_to_stand_effort.toml")).unwrap();
+    let start = text.find("[muscles]").unwrap();
+    let end = start + text[start..].find("\n\n").unwrap();
+    let changed = format!("{}{}{}", &text[..start], muscles, &text[end..]);
+    let file = repo("studies/squat_to_stand_effort.toml");
+    let mut study =
+        Study::parse(&changed, &file.display().to_string()).map_err(|e| e.to_string())?;
+    study.source = file;
+    prepare_muscle(&study, &[]).map(|_| ())
+}
+
+#[test]
+fn bad_muscle_settings_name_file_key_and_accepted_values() {
+    if !shared_model_present() {
+        return;
+    }
+    let e = study_with("[muscles]\nconvert = true\ntendon = \"springy\"").unwrap_err();
+    assert!(
+        e.contains("squat_to_stand_effort.toml")
+            && e.contains("springy")
+            && e.contains("rigid")
+            && e.contains("implicit")
+            && e.contains("line"),
+        "{e}"
+    );
+    let e = study_with("[muscles]\nconvert = true\ntendon = \"rigid\"\nwidth = 2").unwrap_err();
+    assert!(e.contains("width") && e.contains("line"), "{e}");
+    let e = study_with("[muscles]\ntendon = \"rigid\"").unwrap_err();
+    assert!(
+        e.contains("squat_to_stand_effort.toml")
+            && e.contains("muscles.convert")
+            && e.contains("Millard2012EquilibriumMuscle"),
+        "{e}"
+    );
+    let e =
+        study_with("[muscles]\nconvert = true\ntendon = \"rigid\"\nactive_force_width_scale = 0.5")
+            .unwrap_err();
+    assert!(
+        e.contains("muscles.active_force_width_scale")
+            && e.contains("0.5")
+            && e.contains("1 or more"),
+        "{e}"
+    );
+    let e = study_with(
+        "[muscles]\nconvert = true\ntendon = \"rigid\"\nignore_passive_fiber_force = [\"soleus\"]",
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("muscles.ignore_passive_fiber_force") && e.contains("soleus_r"),
+        "{e}"
+    );
+    let e =
+        study_with("[muscles]\nconvert = true\ntendon = \"rigid\"\nmax_isometric_force_scale = -2")
+            .unwrap_err();
+    assert!(
+        e.contains("muscles.max_isometric_force_scale") && e.contains("greater than 0"),
+        "{e}"
+    );
+}
