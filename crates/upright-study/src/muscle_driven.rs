@@ -48,14 +48,6 @@ pub enum MuscleDrivenError {
     /// The model has no muscles.
     #[error("model `{0}` has no muscles")]
     NoMuscles(String),
-    /// Too many coordinates for the path expansion.
-    #[error("model `{model}` has {ndof} coordinates; muscle paths are expanded for at most 10")]
-    TooManyCoordinates {
-        /// Model name.
-        model: String,
-        /// Its coordinates.
-        ndof: usize,
-    },
     /// A named control does not exist.
     #[error("model `{model}` has no muscle or actuator named `{name}`; it has: {known}")]
     UnknownControl {
@@ -133,12 +125,6 @@ impl MuscleDriven {
                 model: model.name.clone(),
                 expected: model.muscles.len(),
                 found: muscles.len(),
-            });
-        }
-        if model.ndof() > 10 {
-            return Err(MuscleDrivenError::TooManyCoordinates {
-                model: model.name.clone(),
-                ndof: model.ndof(),
             });
         }
         let mut compliant = Vec::new();
@@ -414,10 +400,7 @@ impl OcpFunctions for MuscleDriven {
             ForceSet::default(),
         );
         out[..n].copy_from_slice(&id.generalized_forces);
-        let Some(paths) = self.paths.paths(&self.model, q, u) else {
-            out.iter_mut().for_each(|o| *o = S::cst(f64::NAN));
-            return;
-        };
+        let paths = self.paths.paths(&self.model, q, u);
         let mut j = 0;
         for k in 0..nm {
             let o = self.muscle_outputs(k, paths.lengths[k], paths.speeds[k], p.x, p.u);

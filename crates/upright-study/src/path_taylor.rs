@@ -10,7 +10,7 @@
 //! `δ = q - q₀` has no real part, and any product of three such perturbations vanishes
 //! (ε₁² = ε₂² = 0). So the coefficients — moment arms and their first and second
 //! derivatives, i.e. up to the third derivatives of the length — are computed once per
-//! point in `f64` (one `PathValues` evaluation in `HyperDualSVec64<N, N>`), cached by
+//! point in `f64` (passes of the lengths in `HyperHyperDual64`), cached by
 //! the bits of `q`, and lifted into whatever scalar the caller uses. In `f64` only the
 //! values are needed and the cache is bypassed.
 //!
@@ -20,9 +20,9 @@
 use std::any::TypeId;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
-use upright_model::path::PathValues;
+use upright_model::path::{muscle_lengths, PathValues};
 use upright_model::Model;
-use upright_scalar::num_dual::HyperDualSVec64;
+use upright_scalar::num_dual::HyperHyperDual64;
 use upright_scalar::Scalar;
 
 /// Entries kept before the cache is emptied (a few iterations' worth of points).
@@ -56,47 +56,90 @@ pub struct LiftedPaths<S> {
     pub moment_arms: Vec<Vec<S>>,
 }
 
-/// The Taylor coefficients of `model`'s paths in `HyperDualSVec64<N, N>`, `N ≥ q.len()`.
-fn expand<const N: usize>(model: &Model, q: &[f64]) -> PathTaylor {
+/// The Taylor coefficients of `model`'s paths at `q`: one pass of the lengths in
+/// `HyperHyperDual64` (three first-order directions, eight plain numbers) per triple of
+/// coordinates `i ≤ j ≤ k`, which gives `∂ᵢ∂ⱼ∂ₖL` and, along the way, every lower
+/// derivative. On the squat model (3 coordinates: 10 passes) this took a fraction of
+/// one `PathValues` pass in `HyperDualSVec64<3, 3>` (three passes in nested duals).
+fn expand(model: &Model, q: &[f64]) -> PathTaylor {
     let n = q.len();
-    let qh: Vec<HyperDualSVec64<N, N>> = q
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| {
-            HyperDualSVec64::<N, N>::from_re(v)
-                .derivative1(i)
-                .derivative2(i)
-        })
-        .collect();
-    let zeros = vec![HyperDualSVec64::<N, N>::from_re(0.0); n];
-    let pv = PathValues::new(model, &qh, &zeros);
     let m = model.muscles.len();
-    let mut out = PathTaylor {
-        q: q.to_vec(),
-        lengths: pv.lengths.iter().map(|l| l.re).collect(),
-        moment_arms: vec![vec![0.0; n]; m],
-        first: vec![vec![vec![0.0; n]; n]; m],
-        second: vec![vec![vec![0.0; n * n]; n]; m],
-    };
-    for k in 0..m {
-        for j in 0..n {
-            let ma = &pv.moment_arms[k][j];
-            out.moment_arms[k][j] = ma.re;
-            if let Some(e) = ma.eps1.0.as_ref() {
-                for i in 0..n {
-                    out.first[k][j][i] = e[i];
+    let mut lengths = vec![0.0; m];
+    let mut g = vec![vec![0.0; n]; m];
+    let mut h = vec![vec![0.0; n * n]; m];
+    let mut t = vec![vec![0.0; n * n * n]; m];
+    let mut qh = vec![HyperHyperDual64::from_re(0.0); n];
+    for i in 0..n {
+        for j in i..n {
+            for k in j..n {
+                for (l, v) in qh.iter_mut().enumerate() {
+                    let mut d = HyperHyperDual64::from_re(q[l]);
+                    if l == i {
+                        d = d.derivative1();
+                    }
+                    if l == j {
+                        d = d.derivative2();
+                    }
+                    if l == k {
+                        d = d.derivative3();
+                    }
+                    *v = d;
                 }
-            }
-            if let Some(h) = ma.eps1eps2.0.as_ref() {
-                for i in 0..n {
-                    for l in 0..n {
-                        out.second[k][j][i * n + l] = h[(i, l)];
+                let ls = muscle_lengths(model, &qh);
+                for (mu, l) in ls.iter().enumerate() {
+                    lengths[mu] = l.re;
+                    g[mu][i] = l.eps1;
+                    g[mu][j] = l.eps2;
+                    g[mu][k] = l.eps3;
+                    for (a, b, v) in [(i, j, l.eps1eps2), (i, k, l.eps1eps3), (j, k, l.eps2eps3)] {
+                        h[mu][a * n + b] = v;
+                        h[mu][b * n + a] = v;
+                    }
+                    let v = l.eps1eps2eps3;
+                    for (a, b, c) in [
+                        (i, j, k),
+                        (i, k, j),
+                        (j, i, k),
+                        (j, k, i),
+                        (k, i, j),
+                        (k, j, i),
+                    ] {
+                        t[mu][(a * n + b) * n + c] = v;
                     }
                 }
             }
         }
     }
-    out
+    if n == 0 {
+        lengths = muscle_lengths(model, &[0.0_f64; 0]);
+    }
+    PathTaylor {
+        q: q.to_vec(),
+        lengths,
+        moment_arms: g
+            .iter()
+            .map(|row| row.iter().map(|v| -v).collect())
+            .collect(),
+        first: (0..m)
+            .map(|mu| {
+                (0..n)
+                    .map(|jj| (0..n).map(|ii| -h[mu][jj * n + ii]).collect())
+                    .collect()
+            })
+            .collect(),
+        second: (0..m)
+            .map(|mu| {
+                (0..n)
+                    .map(|jj| {
+                        t[mu][jj * n * n..(jj + 1) * n * n]
+                            .iter()
+                            .map(|v| -v)
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect(),
+    }
 }
 
 impl PathTaylor {
@@ -112,16 +155,10 @@ impl PathTaylor {
         }
     }
 
-    /// Values and coefficients up to the second derivatives of the moment arms; `None`
-    /// for more than 10 coordinates (no dual type that wide is compiled in).
-    pub fn full(model: &Model, q: &[f64]) -> Option<Self> {
-        Some(match q.len() {
-            0..=3 => expand::<3>(model, q),
-            4 => expand::<4>(model, q),
-            5..=6 => expand::<6>(model, q),
-            7..=10 => expand::<10>(model, q),
-            _ => return None,
-        })
+    /// Values and coefficients up to the second derivatives of the moment arms
+    /// (`n(n+1)(n+2)/6` passes of the path lengths for `n` coordinates).
+    pub fn full(model: &Model, q: &[f64]) -> Self {
+        expand(model, q)
     }
 
     /// The paths at `q` (whose real parts are [`PathTaylor::q`]) and speeds `u`, in `S`.
@@ -196,12 +233,11 @@ impl Clone for PathCache {
 
 impl PathCache {
     /// The paths of `model` at `q` and `u` in `S`: directly in `f64`, through the cached
-    /// expansion otherwise (see the module docs). `None` if the model has more than 10
-    /// coordinates and `S` carries derivatives.
-    pub fn paths<S: Scalar>(&self, model: &Model, q: &[S], u: &[S]) -> Option<LiftedPaths<S>> {
+    /// expansion otherwise (see the module docs).
+    pub fn paths<S: Scalar>(&self, model: &Model, q: &[S], u: &[S]) -> LiftedPaths<S> {
         let q0: Vec<f64> = q.iter().map(Scalar::value).collect();
         if TypeId::of::<S>() == TypeId::of::<f64>() {
-            return Some(PathTaylor::values(model, &q0).lift(q, u));
+            return PathTaylor::values(model, &q0).lift(q, u);
         }
         let key: Vec<u64> = q0.iter().map(|v| v.to_bits()).collect();
         let hit = self
@@ -213,7 +249,7 @@ impl PathCache {
         let taylor = match hit {
             Some(t) => t,
             None => {
-                let t = Arc::new(PathTaylor::full(model, &q0)?);
+                let t = Arc::new(PathTaylor::full(model, &q0));
                 let mut map = self.map.lock().unwrap_or_else(|p| p.into_inner());
                 if map.len() >= CACHE_LIMIT {
                     map.clear();
@@ -222,7 +258,7 @@ impl PathCache {
                 t
             }
         };
-        Some(taylor.lift(q, u))
+        taylor.lift(q, u)
     }
 }
 
@@ -230,7 +266,7 @@ impl PathCache {
 mod tests {
     use super::*;
     use upright_model::{read_file, ReadOptions};
-    use upright_scalar::num_dual::DualSVec64;
+    use upright_scalar::num_dual::{DualSVec64, HyperDualSVec64};
 
     fn squat() -> Option<Model> {
         let path = concat!(
@@ -259,7 +295,7 @@ mod tests {
             .enumerate()
             .map(|(i, &v)| seed(v, i + 3))
             .collect();
-        let lifted = cache.paths(&model, &q, &u).unwrap();
+        let lifted = cache.paths(&model, &q, &u);
         let direct = PathValues::new(&model, &q, &u);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * (1.0 + b.abs());
         let de = |d: &DualSVec64<8>| d.eps.0.map_or([0.0; 8], |m| std::array::from_fn(|i| m[i]));
@@ -294,7 +330,7 @@ mod tests {
         let u: Vec<_> = (0..3)
             .map(|i| h(u0[i], None, if i == 0 { Some(3) } else { None }))
             .collect();
-        let lifted = cache.paths(&model, &q, &u).unwrap();
+        let lifted = cache.paths(&model, &q, &u);
         let direct = PathValues::new(&model, &q, &u);
         let hess = |d: &HyperDualSVec64<4, 4>| {
             d.eps1eps2
@@ -319,7 +355,7 @@ mod tests {
             }
         }
         // In f64 the values are the paths' own.
-        let lifted = cache.paths(&model, &q0, &u0).unwrap();
+        let lifted = cache.paths(&model, &q0, &u0);
         let direct = PathValues::new(&model, &q0, &u0);
         assert_eq!(lifted.lengths, direct.lengths);
     }
