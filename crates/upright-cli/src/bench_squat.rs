@@ -25,6 +25,7 @@ fn suite(path: &Path, meshes: &[usize], repeats: u32) -> Result<(), CliError> {
         println!("| run | status | iterations | objective | vs Moco | total s | set-up s | derivatives s | solver s |");
         println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|");
         let mut totals = Vec::new();
+        let mut last = None;
         for r in 0..repeats {
             let begin = Instant::now();
             let p = prepare_muscle(&study, &[])?;
@@ -44,9 +45,23 @@ fn suite(path: &Path, meshes: &[usize], repeats: u32) -> Result<(), CliError> {
                 s.timings.solver_seconds
             );
             totals.push(total);
+            last = Some(p);
         }
         totals.sort_by(f64::total_cmp);
-        println!("median total {:.2} s\n", totals[totals.len() / 2]);
+        println!("median total {:.2} s", totals[totals.len() / 2]);
+        if let Some(p) = last {
+            println!(
+                "NLP {} variables, {} constraints",
+                p.transcription.num_variables(),
+                p.transcription.num_constraints()
+            );
+            if let Some([d, c, l]) = p.transcription.hessian_evaluations_per_point() {
+                println!(
+                    "dual-number passes per point for one Hessian: dynamics {d}, path constraints {c}, integrand {l}"
+                );
+            }
+        }
+        println!();
     }
     Ok(())
 }
