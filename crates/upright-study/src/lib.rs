@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod dynamics_taylor;
 pub mod guess;
 pub mod muscle_driven;
 pub mod muscle_predict;

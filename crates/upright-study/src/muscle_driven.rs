@@ -14,9 +14,12 @@
 //! fibre-tendon equilibrium residual = 0. One integrand: `Σ_c w_c |c|^p` over the
 //! excitations and actuator controls (MocoControlGoal).
 //!
-//! Muscle paths come through [`PathCache`]: computed once per point and lifted into the
-//! derivative scalars exactly (see [`crate::path_taylor`]).
+//! Muscle paths come through [`PathCache`] and, for models without coordinate actuators,
+//! inverse dynamics through [`InverseDynamicsCache`]: expanded once per point and lifted
+//! into the derivative scalars exactly (see [`crate::path_taylor`] and
+//! [`crate::dynamics_taylor`]).
 
+use crate::dynamics_taylor::InverseDynamicsCache;
 use crate::path_taylor::PathCache;
 use crate::torque_driven::Effort;
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
@@ -86,6 +89,7 @@ pub struct MuscleDriven {
     compliant: Vec<usize>,
     effort: Effort,
     paths: PathCache,
+    dynamics: InverseDynamicsCache,
 }
 
 /// One point's muscle quantities in `f64`, for outputs.
@@ -164,6 +168,7 @@ impl MuscleDriven {
             compliant,
             effort: Effort { weights, exponent },
             paths: PathCache::default(),
+            dynamics: InverseDynamicsCache::default(),
         })
     }
 
@@ -391,15 +396,21 @@ impl OcpFunctions for MuscleDriven {
         let nm = self.model.muscles.len();
         let na = self.model.actuators.len();
         let (q, u) = (&p.x[..n], &p.x[n..2 * n]);
-        let id = inverse_dynamics(
-            &self.model,
-            q,
-            u,
-            &p.u[nm + na..nm + na + n],
-            Some(&p.u[nm..nm + na]),
-            ForceSet::default(),
-        );
-        out[..n].copy_from_slice(&id.generalized_forces);
+        let udot = &p.u[nm + na..nm + na + n];
+        if na == 0 {
+            let tau = self.dynamics.generalized_forces(&self.model, q, u, udot);
+            out[..n].copy_from_slice(&tau);
+        } else {
+            let id = inverse_dynamics(
+                &self.model,
+                q,
+                u,
+                udot,
+                Some(&p.u[nm..nm + na]),
+                ForceSet::default(),
+            );
+            out[..n].copy_from_slice(&id.generalized_forces);
+        }
         let paths = self.paths.paths(&self.model, q, u);
         let mut j = 0;
         for k in 0..nm {

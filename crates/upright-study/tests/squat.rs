@@ -179,3 +179,85 @@ fn bad_muscle_settings_name_file_key_and_accepted_values() {
         "{e}"
     );
 }
+
+/// Where a point's time goes (run with `--ignored --nocapture` in release): the path
+/// expansion, and the path constraints in the dual numbers of one Hessian pass.
+#[test]
+#[ignore]
+fn profile_one_point() {
+    use std::time::Instant;
+    use upright_model::dynamics::{inverse_dynamics, ForceSet};
+    use upright_ocp::{OcpFunctions, Point};
+    use upright_scalar::num_dual::HyperDualSVec64;
+    use upright_study::path_taylor::PathTaylor;
+    if !shared_model_present() {
+        return;
+    }
+    let study = Study::read(&repo("studies/squat_to_stand_effort.toml")).unwrap();
+    let p = prepare_muscle(&study, &[]).unwrap();
+    let f = &p.functions;
+    let m = f.model();
+    let x: Vec<f64> = [-1.1, -1.3, 0.25, 0.7, -1.2, 0.4]
+        .into_iter()
+        .chain(std::iter::repeat_n(0.3, 9))
+        .collect();
+    let u: Vec<f64> = std::iter::repeat_n(0.3, 9)
+        .chain([1.0, 2.0, -3.0])
+        .collect();
+    let reps = 2000;
+    let t = Instant::now();
+    for _ in 0..reps {
+        std::hint::black_box(PathTaylor::full(m, &x[..3]));
+    }
+    println!(
+        "path expansion: {:.1} us",
+        t.elapsed().as_secs_f64() / reps as f64 * 1e6
+    );
+    type H = HyperDualSVec64<10, 10>;
+    let seed = |v: &[f64], off: usize| -> Vec<H> {
+        v.iter()
+            .enumerate()
+            .map(|(i, &a)| {
+                let d = H::from_re(a);
+                if i + off < 10 {
+                    d.derivative1(i + off).derivative2(i + off)
+                } else {
+                    d
+                }
+            })
+            .collect()
+    };
+    let xs = seed(&x, 0);
+    let us = seed(&u, 15);
+    let point = Point {
+        t: H::from_re(0.5),
+        x: &xs,
+        u: &us,
+        p: &[],
+    };
+    let mut out = vec![H::from_re(0.0); 3];
+    f.path_constraints(&point, &mut out);
+    let t = Instant::now();
+    for _ in 0..reps {
+        f.path_constraints(&point, &mut out);
+    }
+    println!(
+        "path constraints in HyperDualSVec64<10, 10> (paths cached): {:.1} us",
+        t.elapsed().as_secs_f64() / reps as f64 * 1e6
+    );
+    let t = Instant::now();
+    for _ in 0..reps {
+        std::hint::black_box(inverse_dynamics(
+            m,
+            &xs[..3],
+            &xs[3..6],
+            &us[9..12],
+            None,
+            ForceSet::default(),
+        ));
+    }
+    println!(
+        "of which inverse dynamics: {:.1} us",
+        t.elapsed().as_secs_f64() / reps as f64 * 1e6
+    );
+}
