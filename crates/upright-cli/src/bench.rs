@@ -73,10 +73,11 @@ pub struct BenchArgs {
     /// Evaluate grid points on one thread.
     #[arg(long)]
     pub serial: bool,
-    /// `sts`: mesh intervals (default: the studies' own, 50).
+    /// `sts`: mesh intervals (default: the studies' own, 50); `squat`: one mesh instead of
+    /// 25 and 50.
     #[arg(long)]
     pub intervals: Option<usize>,
-    /// `sts`: skip the sweep.
+    /// `sts`: skip the sweep; `squat`: skip the compliant variant.
     #[arg(long)]
     pub no_sweep: bool,
 }

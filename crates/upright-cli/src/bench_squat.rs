@@ -11,10 +11,17 @@ use std::process::ExitCode;
 use std::time::Instant;
 use upright_study::muscle_predict::prepare_muscle;
 
-/// Moco 4.6's objective on the effort problem at 25 intervals (issue 6).
+/// Moco 4.6's objective on the effort problem at 25 intervals (issue 6: 0.4036-0.4037).
 const MOCO_OBJECTIVE: f64 = 0.40365;
 
-fn suite(path: &Path, meshes: &[usize], repeats: u32) -> Result<(), CliError> {
+/// Solves `path` at each mesh `repeats` times; `reference` is Moco's objective on the
+/// same problem, when known.
+fn suite(
+    path: &Path,
+    meshes: &[usize],
+    repeats: u32,
+    reference: Option<f64>,
+) -> Result<(), CliError> {
     for &n in meshes {
         let study = read_study(path, Some(n))?;
         println!(
@@ -32,13 +39,15 @@ fn suite(path: &Path, meshes: &[usize], repeats: u32) -> Result<(), CliError> {
             let setup = begin.elapsed().as_secs_f64();
             let s = p.solve(None, None)?;
             let total = begin.elapsed().as_secs_f64();
+            let versus = reference.map_or("-".to_string(), |m| {
+                format!("{:+.2} %", 100.0 * (s.objective / m - 1.0))
+            });
             println!(
-                "| {} | {} | {} | {:.6} | {:+.2} % | {:.2} | {:.2} | {:.2} | {:.2} |",
+                "| {} | {} | {} | {:.6} | {versus} | {:.2} | {:.2} | {:.2} | {:.2} |",
                 r + 1,
                 s.status,
                 s.iterations,
                 s.objective,
-                100.0 * (s.objective / MOCO_OBJECTIVE - 1.0),
                 total,
                 setup,
                 s.timings.evaluation_seconds,
@@ -76,10 +85,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
         Path::new("studies/squat_to_stand_effort.toml"),
         &meshes,
         args.repeats,
+        Some(MOCO_OBJECTIVE),
     )?;
     let compliant = Path::new("studies/squat_to_stand_compliant.toml");
     if compliant.exists() && !args.no_sweep {
-        suite(compliant, &meshes[..1], args.repeats)?;
+        suite(compliant, &meshes[..1], args.repeats, None)?;
     }
     Ok(ExitCode::SUCCESS)
 }

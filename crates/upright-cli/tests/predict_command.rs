@@ -260,3 +260,49 @@ fn a_sweep_restarted_after_losing_a_member_skips_the_finished_one() {
     assert!(after["objective"].as_f64().unwrap() <= first["objective"].as_f64().unwrap());
     std::fs::remove_dir_all(&out).ok();
 }
+
+#[test]
+fn predict_runs_the_muscle_driven_squat_study() {
+    if !Path::new(&repo("../shared/models/squatToStand_3dof9musc.osim")).exists() {
+        return;
+    }
+    let out = temp("predict-squat");
+    let o = upright(&[
+        "predict",
+        &repo("studies/squat_to_stand_effort.toml"),
+        "--intervals",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        stdout.contains("optimal after") && stdout.contains("control_effort"),
+        "{stdout}"
+    );
+    let s = json(&out.join("summary.json"));
+    for key in [
+        "status",
+        "converged",
+        "iterations",
+        "objective",
+        "goals",
+        "solve_seconds",
+        "nlp",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}");
+    }
+    let sto = std::fs::read_to_string(out.join("solution.sto")).unwrap();
+    assert!(
+        sto.contains("/forceset/soleus_r/activation") && sto.contains("\t/forceset/soleus_r\t")
+    );
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains("vas_int_r_activation"));
+    let _ = std::fs::remove_dir_all(&out);
+}
