@@ -111,6 +111,13 @@ pub struct TranscriptionSettings {
     pub path_constraints_at_midpoints: bool,
     /// Whether grid points are evaluated in parallel on rayon's thread pool.
     pub parallel: Parallelism,
+    /// Put only the structurally nonzero entries of each point's Jacobian and Hessian
+    /// into the NLP's sparsity patterns, as found at set-up by probing the functions at
+    /// random points within the bounds (NaN counts as nonzero). Off by default: then
+    /// every point's blocks are dense. Only for functions whose derivative structure
+    /// does not depend on the point (no branches that switch terms on and off).
+    #[serde(default)]
+    pub sparse_local_patterns: bool,
 }
 
 /// Whether grid points are evaluated in parallel.
@@ -144,6 +151,7 @@ impl TranscriptionSettings {
             midpoint_controls: MidpointControls::Interpolated,
             path_constraints_at_midpoints: false,
             parallel: Parallelism::Auto,
+            sparse_local_patterns: false,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! A problem transcribed onto a grid: the NLP with its variables, rows and fixed sparsity.
 
+use crate::bounds::Bounds;
 use crate::error::OcpError;
 use crate::functions::OcpFunctions;
 use crate::grid::{DefectPart, Grid};
@@ -96,6 +97,9 @@ pub struct Transcription<F> {
     /// Block plans of the point Hessian, one per output group (dynamics, path
     /// constraints, integrands), made at the first Hessian evaluation.
     plans: OnceLock<[HessianPlan; 3]>,
+    /// With [`TranscriptionSettings::sparse_local_patterns`]: which entries of a point's
+    /// Jacobian (`no × nz`) and Hessian (`nz × nz`) may be nonzero.
+    local_patterns: Option<(Vec<bool>, Vec<bool>)>,
 }
 
 impl<F: OcpFunctions> Transcription<F> {
@@ -178,7 +182,11 @@ impl<F: OcpFunctions> Transcription<F> {
             setup_seconds: 0.0,
             parallel_now: AtomicBool::new(false),
             plans: OnceLock::new(),
+            local_patterns: None,
         };
+        if t.settings.sparse_local_patterns {
+            t.local_patterns = Some(t.probe_local_patterns());
+        }
         t.parallel_now.store(
             t.settings.parallel == Parallelism::Always,
             Ordering::Relaxed,
@@ -192,6 +200,81 @@ impl<F: OcpFunctions> Transcription<F> {
         t.cache = Mutex::new(cache);
         t.setup_seconds = start.elapsed().as_secs_f64();
         Ok(t)
+    }
+
+    /// Structural patterns of a point's Jacobian and Hessian: the union over probe
+    /// points (random within the variable bounds, at the first, middle and last grid
+    /// points) of the dense derivatives' nonzero or NaN entries, the Hessian's with random
+    /// output weights.
+    fn probe_local_patterns(&self) -> (Vec<bool>, Vec<bool>) {
+        let d = self.dims;
+        let (nz, no) = (d.nz_point(), d.no_point());
+        let spec = self.ocp.spec();
+        let mut bounds: Vec<Bounds> = spec.states.iter().map(|s| s.bounds).collect();
+        bounds.extend(spec.controls.iter().map(|c| c.bounds));
+        bounds.extend(spec.parameters.iter().map(|p| p.bounds));
+        if d.t0_free {
+            bounds.push(spec.initial_time);
+        }
+        if d.tf_free {
+            bounds.push(spec.final_time);
+        }
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut r = move || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut jac_nz = vec![false; no * nz];
+        let mut hes_nz = vec![false; nz * nz];
+        let npts = self.grid.len();
+        let mut vals = vec![0.0; no];
+        let mut jac = vec![0.0; no * nz];
+        let mut hes = vec![0.0; nz * nz];
+        for k in [0, npts / 2, npts.saturating_sub(1)] {
+            for _ in 0..2 {
+                let z: Vec<f64> = bounds
+                    .iter()
+                    .map(|b| {
+                        let u = 0.15 + 0.7 * r();
+                        match (b.lower.is_finite(), b.upper.is_finite()) {
+                            (true, true) => b.lower + u * (b.upper - b.lower),
+                            (true, false) => b.lower + u,
+                            (false, true) => b.upper - u,
+                            (false, false) => 2.0 * u - 1.0,
+                        }
+                    })
+                    .collect();
+                let pf = self.point_fn(k);
+                jacobian(&pf, &z, &mut vals, &mut jac);
+                mark_pattern(&jac, &mut jac_nz);
+                let w: Vec<f64> = (0..no).map(|_| 0.5 + r()).collect();
+                let lag = PointLagrangian {
+                    point: self.point_fn(k),
+                    alpha: &w,
+                    beta: &w,
+                };
+                hes.iter_mut().for_each(|v| *v = 0.0);
+                hessian(&lag, &z, &mut hes);
+                mark_pattern(&hes, &mut hes_nz);
+            }
+        }
+        (jac_nz, hes_nz)
+    }
+
+    /// Whether entry `(output o, local variable a)` of a point's Jacobian may be nonzero.
+    fn jac_entry(&self, o: usize, a: usize) -> bool {
+        self.local_patterns
+            .as_ref()
+            .is_none_or(|(j, _)| j[o * self.dims.nz_point() + a])
+    }
+
+    /// Whether entry `(a, b)` of a point's Hessian may be nonzero.
+    fn hes_entry(&self, a: usize, b: usize) -> bool {
+        self.local_patterns
+            .as_ref()
+            .is_none_or(|(_, h)| h[a * self.dims.nz_point() + b])
     }
 
     /// The problem.
@@ -674,6 +757,9 @@ impl<F: OcpFunctions> Transcription<F> {
                         let f = c.o[k * no + state];
                         let jrow = &c.jo[(k * no + state) * nz..(k * no + state + 1) * nz];
                         for (a, &jv) in jrow.iter().enumerate() {
+                            if a != state && a < first_time && !self.jac_entry(state, a) {
+                                continue;
+                            }
                             let mut v = -duration * hf * b * jv
                                 - hf * b * f * self.duration_derivative(a, first_time);
                             if a == state {
@@ -692,6 +778,9 @@ impl<F: OcpFunctions> Transcription<F> {
                 Row::Path { point, index } => {
                     let jrow = &c.jo[(point * no + d.nx + index) * nz..][..nz];
                     for (a, &jv) in jrow.iter().enumerate() {
+                        if !self.jac_entry(d.nx + index, a) {
+                            continue;
+                        }
                         sink.put(r, self.point_col(point, a), jv);
                     }
                 }
@@ -804,6 +893,9 @@ impl<F: OcpFunctions> Transcription<F> {
             for a in 0..nz {
                 let ca = self.point_col(k, a);
                 for b in 0..=a {
+                    if !self.hes_entry(a, b) {
+                        continue;
+                    }
                     let cb = self.point_col(k, b);
                     sink.put(ca.max(cb), ca.min(cb), h[a * nz + b]);
                 }

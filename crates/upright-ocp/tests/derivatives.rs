@@ -100,7 +100,18 @@ fn grad_lagrangian(t: &Transcription<Rocket>, x: &[f64], sigma: f64, lambda: &[f
 }
 
 fn check(scheme: Scheme, midpoints: MidpointControls, path_at_mid: bool, free_t0: bool) {
+    check_with(scheme, midpoints, path_at_mid, free_t0, false);
+}
+
+fn check_with(
+    scheme: Scheme,
+    midpoints: MidpointControls,
+    path_at_mid: bool,
+    free_t0: bool,
+    sparse: bool,
+) -> usize {
     let mut ts = TranscriptionSettings::new(scheme, 3);
+    ts.sparse_local_patterns = sparse;
     ts.mesh = upright_ocp::Mesh::Fractions(vec![0.0, 0.2, 0.65, 1.0]);
     ts.midpoint_controls = midpoints;
     ts.path_constraints_at_midpoints = path_at_mid;
@@ -112,7 +123,9 @@ fn check(scheme: Scheme, midpoints: MidpointControls, path_at_mid: bool, free_t0
     let lambda: Vec<f64> = (0..m).map(|_| rng.next()).collect();
     let sigma = 0.7;
     let h = 1e-6;
-    let label = format!("{scheme:?} {midpoints:?} mid-path {path_at_mid} free-t0 {free_t0}");
+    let label = format!(
+        "{scheme:?} {midpoints:?} mid-path {path_at_mid} free-t0 {free_t0} sparse {sparse}"
+    );
 
     // Gradient.
     let mut g = vec![0.0; n];
@@ -183,6 +196,24 @@ fn check(scheme: Scheme, midpoints: MidpointControls, path_at_mid: bool, free_t0
                 (fd - an).abs() < 1e-5 * (1.0 + fd.abs()),
                 "{label}: Hessian ({j}, {i}): {an} vs fd {fd}"
             );
+        }
+    }
+    rows.len() + hr.len()
+}
+
+/// With sparse local patterns every derivative still matches central differences (an
+/// entry left out of the pattern would read as zero), with fewer structural nonzeros.
+#[test]
+fn derivatives_with_sparse_local_patterns() {
+    for (scheme, mid) in [
+        (Scheme::HermiteSimpson, MidpointControls::Free),
+        (Scheme::HermiteSimpson, MidpointControls::Interpolated),
+        (Scheme::Trapezoidal, MidpointControls::Interpolated),
+    ] {
+        for free_t0 in [false, true] {
+            let dense = check_with(scheme, mid, true, free_t0, false);
+            let sparse = check_with(scheme, mid, true, free_t0, true);
+            assert!(sparse < dense, "{scheme:?}: {sparse} vs {dense} nonzeros");
         }
     }
 }

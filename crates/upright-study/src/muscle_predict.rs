@@ -181,6 +181,9 @@ pub fn prepare_muscle(
     let mut ts = TranscriptionSettings::new(mesh.scheme(), mesh.intervals);
     ts.midpoint_controls = MidpointControls::Interpolated;
     ts.path_constraints_at_midpoints = true;
+    // Each muscle's states couple only with its own controls and the coordinates: keep
+    // the NLP's Jacobian and Hessian as sparse as the functions are.
+    ts.sparse_local_patterns = true;
     let ocp = Ocp::new(ocp_spec, functions.clone()).map_err(|e| format!("{file}: {e}"))?;
     let transcription = Transcription::new(ocp, ts).map_err(|e| format!("{file}: {e}"))?;
     let rows = 2 * mesh.intervals + 1;
