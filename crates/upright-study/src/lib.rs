@@ -14,6 +14,7 @@ pub mod predict;
 pub mod process;
 pub mod report;
 pub mod results;
+pub mod static_posture;
 pub mod study;
 pub mod sweep_run;
 pub mod sweep_table;

@@ -261,3 +261,56 @@ fn profile_one_point() {
         t.elapsed().as_secs_f64() / reps as f64 * 1e6
     );
 }
+
+/// The static-posture problem (seed eq. 5.7) at the squat's start and end postures with
+/// the compliant study's muscles: converged, and the muscles hold the posture (joint
+/// moments from the normalised tendon forces equal inverse dynamics at rest).
+#[test]
+fn static_postures_hold_squat_and_standing() {
+    use upright_model::dynamics::{inverse_dynamics, ForceSet};
+    use upright_model::path::PathValues;
+    use upright_study::static_posture::StaticPosture;
+    if !shared_model_present() {
+        return;
+    }
+    let study = Study::read(&repo("studies/squat_to_stand_compliant.toml")).unwrap();
+    let p = prepare_muscle(&study, &[]).unwrap();
+    let model = p.model.clone();
+    let muscles = p.functions.muscles().to_vec();
+    for (label, q) in [
+        ("squat", p.task.q_start.clone()),
+        ("standing", p.task.q_end.clone()),
+    ] {
+        let problem = StaticPosture::new(model.clone(), muscles.clone(), q.clone()).unwrap();
+        let s = problem.solve(&p.settings).unwrap();
+        assert!(s.converged, "{label}: {}", s.status);
+        println!(
+            "{label}: sum a^2 = {:.4}; normalised tendon forces {:?}",
+            s.objective,
+            s.normalized_tendon_forces
+                .iter()
+                .map(|f| (f * 1e4).round() / 1e4)
+                .collect::<Vec<_>>()
+        );
+        let pv = PathValues::new(&model, &q, &[0.0; 3]);
+        let id = inverse_dynamics(&model, &q, &[0.0; 3], &[0.0; 3], None, ForceSet::default());
+        for d in 0..3 {
+            let m: f64 = (0..muscles.len())
+                .map(|k| {
+                    pv.moment_arms[k][d]
+                        * s.normalized_tendon_forces[k]
+                        * muscles[k].max_isometric_force
+                })
+                .sum();
+            let need = id.generalized_forces[d];
+            assert!(
+                (m - need).abs() < 1e-3 * (1.0 + need.abs()),
+                "{label} dof {d}: {m} vs {need}"
+            );
+        }
+        assert!(s
+            .activations
+            .iter()
+            .all(|a| (-1e-8..=1.0 + 1e-8).contains(a)));
+    }
+}
