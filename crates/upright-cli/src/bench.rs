@@ -54,6 +54,8 @@ pub enum Suite {
     /// The nominal amputee sit-to-stand (50 intervals) from its first guess, and the
     /// four-member stiffness sweep.
     Sts,
+    /// The muscle-driven squat-to-stand (Moco's example problem) at 25 and 50 intervals.
+    Squat,
 }
 
 /// Arguments of `upright bench`.
@@ -71,10 +73,11 @@ pub struct BenchArgs {
     /// Evaluate grid points on one thread.
     #[arg(long)]
     pub serial: bool,
-    /// `sts`: mesh intervals (default: the studies' own, 50).
+    /// `sts`: mesh intervals (default: the studies' own, 50); `squat`: one mesh instead of
+    /// 25 and 50.
     #[arg(long)]
     pub intervals: Option<usize>,
-    /// `sts`: skip the sweep.
+    /// `sts`: skip the sweep; `squat`: skip the compliant variant.
     #[arg(long)]
     pub no_sweep: bool,
 }
@@ -136,6 +139,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
     match args.suite {
         Suite::Ocp => Ok(run_ocp(args)?),
         Suite::Sts => crate::bench_sts::run(args),
+        Suite::Squat => crate::bench_squat::run(args),
     }
 }
 

@@ -3,12 +3,18 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod dynamics_taylor;
 pub mod guess;
+pub mod muscle_driven;
+pub mod muscle_predict;
+pub mod muscle_results;
 pub mod output;
+pub mod path_taylor;
 pub mod predict;
 pub mod process;
 pub mod report;
 pub mod results;
+pub mod static_posture;
 pub mod study;
 pub mod sweep_run;
 pub mod sweep_table;
