@@ -811,8 +811,8 @@ impl<F: OcpFunctions> Transcription<F> {
                         let jrow = &c.jo[(k * no + state) * nz..(k * no + state + 1) * nz];
                         let depends = &self.dynamics_pattern[state * nz..(state + 1) * nz];
                         for (a, &jv) in jrow.iter().enumerate() {
-                            let structurally_zero = !depends[a]
-                                && self.duration_derivative(a, first_time) == 0.0;
+                            let structurally_zero =
+                                !depends[a] && self.duration_derivative(a, first_time) == 0.0;
                             let probed_zero = a < first_time && !self.jac_entry(state, a);
                             if a != state && (structurally_zero || probed_zero) {
                                 debug_assert!(

@@ -175,7 +175,7 @@ pub fn timeseries_csv(prepared: &MusclePrepared, traj: &Trajectory) -> String {
         .iter()
         .map(|&c| m.coordinates[c].motion != MotionType::Translational)
         .collect();
-    let mut head = vec!["time_s".to_string()];
+    let mut head = vec!["time".to_string()];
     for (d, r) in dofs.iter().zip(&rotational) {
         head.push(if *r {
             format!("{d}_deg")

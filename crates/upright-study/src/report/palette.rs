@@ -26,11 +26,12 @@ const DASHES: [&str; 8] = [
     "6 2 2 2 2 2",
 ];
 
-/// The style of member `k` (cycling after eight).
+/// The style of member `k`: colours cycle after eight, with the dash patterns shifted
+/// on each cycle so that the first 64 styles all differ.
 pub fn style(k: usize) -> Style {
     Style {
         colour: COLOURS[k % COLOURS.len()],
-        dash: DASHES[k % DASHES.len()],
+        dash: DASHES[(k + k / COLOURS.len()) % DASHES.len()],
     }
 }
 
@@ -52,6 +53,14 @@ mod tests {
             }
         };
         0.2126 * c(1) + 0.7152 * c(3) + 0.0722 * c(5)
+    }
+
+    #[test]
+    fn the_first_64_styles_differ() {
+        let all: Vec<Style> = (0..64).map(style).collect();
+        for (i, a) in all.iter().enumerate() {
+            assert!(all[..i].iter().all(|b| b != a), "style {i} repeats");
+        }
     }
 
     #[test]

@@ -201,6 +201,7 @@ pub fn sections(results: &[ReportResult], experiment: Option<&Experiment>) -> Ve
             other.push(p);
         }
     }
+    let muscle_moments = muscle_moment_plots(results);
     [
         ("Joint angles", angles),
         ("Joint moments (actuator plus passive)", moments),
@@ -208,6 +209,7 @@ pub fn sections(results: &[ReportResult], experiment: Option<&Experiment>) -> Ve
         ("Centre of mass", com),
         ("Other coordinates", other),
         ("Muscle activations", muscles),
+        ("Muscle moments", muscle_moments),
     ]
     .into_iter()
     .filter(|(_, p)| !p.is_empty())
@@ -216,4 +218,64 @@ pub fn sections(results: &[ReportResult], experiment: Option<&Experiment>) -> Ve
         plots,
     })
     .collect()
+}
+
+/// For the first result with muscle outputs, per coordinate: each muscle's moment about it
+/// (`<muscle>_moment_<coordinate>_Nm`, muscles that cross it), their sum and the
+/// inverse-dynamics moment (the seed's figure 5.6).
+fn muscle_moment_plots(results: &[ReportResult]) -> Vec<Plot> {
+    let Some(r) = results.iter().find(|r| {
+        r.series
+            .names
+            .iter()
+            .any(|n| n.ends_with("_muscle_moment_Nm"))
+    }) else {
+        return Vec::new();
+    };
+    let muscles: Vec<&str> = r
+        .series
+        .names
+        .iter()
+        .filter_map(|n| n.strip_suffix("_activation"))
+        .collect();
+    let mut plots = Vec::new();
+    for n in &r.series.names {
+        let Some(coord) = n.strip_suffix("_muscle_moment_Nm") else {
+            continue;
+        };
+        let mut curves = Vec::new();
+        let mut add = |label: String, column: &str| {
+            if let Some((percent, seconds, values)) = r.curve(column) {
+                if values.iter().any(|v| v.abs() > 1e-6) {
+                    let k = curves.len();
+                    curves.push(Curve {
+                        label,
+                        style: style(k),
+                        percent,
+                        seconds,
+                        values,
+                    });
+                }
+            }
+        };
+        add("all muscles".into(), n);
+        add(
+            "inverse dynamics".into(),
+            &format!("{coord}_inverse_dynamics_moment_Nm"),
+        );
+        for m in &muscles {
+            add((*m).to_string(), &format!("{m}_moment_{coord}_Nm"));
+        }
+        if !curves.is_empty() {
+            plots.push(Plot {
+                id: format!("{coord}_muscle_moments"),
+                title: format!("Muscle moments about {coord}, {}", r.label),
+                y_label: "moment (N·m)".into(),
+                curves,
+                band: None,
+                x_axis: XAxis::motion(),
+            });
+        }
+    }
+    plots
 }
