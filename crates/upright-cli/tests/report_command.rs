@@ -341,3 +341,52 @@ fn report_of_an_inverse_optimal_control_run() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn report_of_a_muscle_driven_prediction() {
+    let dir = temp("report-squat");
+    let out = dir.join("squat");
+    ok(&upright(&[
+        "predict",
+        &repo("studies/squat_to_stand_effort.toml"),
+        "--intervals",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]));
+    let html_path = dir.join("report.html");
+    ok(&upright(&[
+        "report",
+        out.to_str().unwrap(),
+        "--out",
+        html_path.to_str().unwrap(),
+    ]));
+    let html = std::fs::read_to_string(&html_path).unwrap();
+    assert!(html.contains("Muscle activations") && html.contains("Activation, soleus_r"));
+    assert!(html.contains("Muscle moments about knee_angle_r"));
+    assert!(html.contains("Hip flexion, right"));
+    let data = page_data(&html);
+    // The muscles' summed moment is the inverse-dynamics moment (the residual holds).
+    let curves = data["plots"]["knee_angle_r_muscle_moments"]["curves"]
+        .as_array()
+        .unwrap();
+    let y = |label: &str| -> Vec<f64> {
+        curves.iter().find(|c| c["label"] == label).unwrap()["y"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let (all, id) = (y("all muscles"), y("inverse dynamics"));
+    let scale = id.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    for (a, b) in all.iter().zip(&id) {
+        assert!((a - b).abs() < 1e-3 * scale, "{a} vs {b}");
+    }
+    assert_eq!(
+        data["results"][0]["segments"].as_array().unwrap().len() >= 4,
+        true
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
