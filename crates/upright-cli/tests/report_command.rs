@@ -384,9 +384,6 @@ fn report_of_a_muscle_driven_prediction() {
     for (a, b) in all.iter().zip(&id) {
         assert!((a - b).abs() < 1e-3 * scale, "{a} vs {b}");
     }
-    assert_eq!(
-        data["results"][0]["segments"].as_array().unwrap().len() >= 4,
-        true
-    );
+    assert!(data["results"][0]["segments"].as_array().unwrap().len() >= 4);
     std::fs::remove_dir_all(&dir).ok();
 }
