@@ -160,7 +160,7 @@ pub fn sto_table(
 
 /// `timeseries.csv`: time; every coordinate in degrees (rotations) or metres; per
 /// muscle its excitation, activation, tendon force (N), normalised fibre length and
-/// moment about each coordinate (N·m); per coordinate the total muscle (and actuator)
+/// velocity, active and passive fibre force (N) and moment about each coordinate (N·m); per coordinate the total muscle (and actuator)
 /// moment and the inverse-dynamics moment it must equal.
 pub fn timeseries_csv(prepared: &MusclePrepared, traj: &Trajectory) -> String {
     use upright_model::coordinate::MotionType;
@@ -189,6 +189,9 @@ pub fn timeseries_csv(prepared: &MusclePrepared, traj: &Trajectory) -> String {
         head.push(format!("{name}_activation"));
         head.push(format!("{name}_tendon_force_N"));
         head.push(format!("{name}_normalized_fiber_length"));
+        head.push(format!("{name}_normalized_fiber_velocity"));
+        head.push(format!("{name}_active_fiber_force_N"));
+        head.push(format!("{name}_passive_fiber_force_N"));
         for d in &dofs {
             head.push(format!("{name}_moment_{d}_Nm"));
         }
@@ -213,6 +216,9 @@ pub fn timeseries_csv(prepared: &MusclePrepared, traj: &Trajectory) -> String {
             row.push(x[2 * n + k]);
             row.push(p.tendon_force[k]);
             row.push(p.normalized_fiber_length[k]);
+            row.push(p.normalized_fiber_velocity[k]);
+            row.push(p.active_fiber_force[k]);
+            row.push(p.passive_fiber_force[k]);
             for (j, tot) in total.iter_mut().enumerate() {
                 let moment = p.moment_arms[k][j] * p.tendon_force[k];
                 *tot += moment;

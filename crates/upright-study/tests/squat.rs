@@ -116,6 +116,27 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
             assert!((sum - a).abs() < 1e-9 * (1.0 + a.abs()));
         }
     }
+    // Fibre outputs: active force never negative, and (rigid tendon) the tendon carries
+    // the fibre force times the cosine of pennation, so never more than the fibre force.
+    for m in &muscles {
+        let active = &csv[&format!("{m}_active_fiber_force_N")];
+        let passive = &csv[&format!("{m}_passive_fiber_force_N")];
+        let tendon = &csv[&format!("{m}_tendon_force_N")];
+        assert!(csv.contains_key(&format!("{m}_normalized_fiber_velocity")));
+        for i in 0..active.len() {
+            assert!(
+                active[i] >= 0.0,
+                "{m} row {i}: active fibre force {}",
+                active[i]
+            );
+            assert!(
+                tendon[i].abs() <= (active[i] + passive[i]).abs() + 1e-6,
+                "{m} row {i}: tendon {} > fibre {}",
+                tendon[i],
+                active[i] + passive[i]
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
