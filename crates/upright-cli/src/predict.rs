@@ -159,18 +159,7 @@ fn run_muscle(
     for (k, v) in &summary.goals {
         println!("  {k:<24} {v:.6}");
     }
-    if !solution.converged() {
-        println!("NOT CONVERGED: worst constraints:");
-        for v in solution.worst_violations.iter().take(5) {
-            println!("  {} by {:.3e}", v.description, v.amount);
-        }
-    }
-    println!("written: {}", out.display());
-    Ok(if solution.converged() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(finish(&solution, out))
 }
 
 /// Runs `upright predict`.
@@ -234,6 +223,12 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
     for l in peaks_table(&summary) {
         println!("{l}");
     }
+    Ok(finish(&solution, &out))
+}
+
+/// The end of a prediction's human summary: the worst constraints of a solve that did
+/// not converge, where the files are; exit code 0 when it converged, else 1.
+fn finish(solution: &upright_ocp::Solution, out: &Path) -> ExitCode {
     if !solution.converged() {
         println!("NOT CONVERGED: worst constraints:");
         for v in solution.worst_violations.iter().take(5) {
@@ -241,9 +236,9 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         }
     }
     println!("written: {}", out.display());
-    Ok(if solution.converged() {
+    if solution.converged() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
-    })
+    }
 }

@@ -107,3 +107,25 @@ pub fn planted_interpolation(
         })
         .collect()
 }
+
+/// Time derivative of the rows `y[i]` sampled at `times[i]`: central differences inside,
+/// one-sided at the ends (zero where two samples share a time).
+pub fn central_differences(times: &[f64], y: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let k = times.len().min(y.len());
+    (0..k)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(k - 1));
+            let dt = times[b] - times[a];
+            y[i].iter()
+                .enumerate()
+                .map(|(j, _)| {
+                    if dt > 0.0 {
+                        (y[b][j] - y[a][j]) / dt
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}

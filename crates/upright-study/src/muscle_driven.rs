@@ -263,23 +263,9 @@ impl MuscleDriven {
     /// forces at fibre-tendon equilibrium (0.1 where there is none).
     pub fn guess(&self, times: &[f64], q: &[Vec<f64>], activation: f64) -> Trajectory {
         let m = &self.model;
-        let n = m.ndof();
         let k = times.len();
-        let diff = |rows: &[Vec<f64>], i: usize| -> Vec<f64> {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(k - 1));
-            let dt = times[b] - times[a];
-            (0..n)
-                .map(|j| {
-                    if dt > 0.0 {
-                        (rows[b][j] - rows[a][j]) / dt
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        };
-        let u: Vec<Vec<f64>> = (0..k).map(|i| diff(q, i)).collect();
-        let udot: Vec<Vec<f64>> = (0..k).map(|i| diff(&u, i)).collect();
+        let u = crate::guess::central_differences(times, q);
+        let udot = crate::guess::central_differences(times, &u);
         let mut states = Vec::with_capacity(k);
         let mut controls = Vec::with_capacity(k);
         for i in 0..k {
