@@ -12,16 +12,12 @@
 //! second-order dual). In `f64` the cache is bypassed. Controls (actuator forces) are not
 //! part of the expansion: callers with actuators evaluate inverse dynamics directly.
 
+use crate::point_cache::PointCache;
 use std::any::TypeId;
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
 use upright_model::Model;
 use upright_scalar::num_dual::HyperDual64;
 use upright_scalar::Scalar;
-
-/// Entries kept before the cache is emptied.
-const CACHE_LIMIT: usize = 8192;
 
 /// Second-order expansion of the generalised forces at one `(q, u, u̇)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,7 +119,7 @@ impl InverseDynamicsTaylor {
 /// points.
 #[derive(Debug, Default)]
 pub struct InverseDynamicsCache {
-    map: Mutex<HashMap<Vec<u64>, Arc<InverseDynamicsTaylor>>>,
+    map: PointCache<InverseDynamicsTaylor>,
 }
 
 impl Clone for InverseDynamicsCache {
@@ -147,31 +143,10 @@ impl InverseDynamicsCache {
                 .generalized_forces;
         }
         let z: Vec<f64> = q.iter().chain(u).chain(udot).map(Scalar::value).collect();
-        let key: Vec<u64> = z.iter().map(|v| v.to_bits()).collect();
-        let hit = self
-            .map
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .get(&key)
-            .cloned();
-        let taylor = match hit {
-            Some(t) => t,
-            None => {
-                let n = q.len();
-                let t = Arc::new(InverseDynamicsTaylor::new(
-                    model,
-                    &z[..n],
-                    &z[n..2 * n],
-                    &z[2 * n..],
-                ));
-                let mut map = self.map.lock().unwrap_or_else(|p| p.into_inner());
-                if map.len() >= CACHE_LIMIT {
-                    map.clear();
-                }
-                map.insert(key, Arc::clone(&t));
-                t
-            }
-        };
+        let n = q.len();
+        let taylor = self.map.get_or_build(&z, || {
+            InverseDynamicsTaylor::new(model, &z[..n], &z[n..2 * n], &z[2 * n..])
+        });
         taylor.lift(q, u, udot)
     }
 }

@@ -10,6 +10,7 @@ pub mod muscle_predict;
 pub mod muscle_results;
 pub mod output;
 pub mod path_taylor;
+pub mod point_cache;
 pub mod predict;
 pub mod process;
 pub mod report;

@@ -17,16 +17,12 @@
 //! The lift is **not** exact for scalars of third or higher order (`Dual3`,
 //! `HyperHyperDual`); the optimal-control layer uses none.
 
+use crate::point_cache::PointCache;
 use std::any::TypeId;
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
 use upright_model::path::{muscle_lengths, PathValues};
 use upright_model::Model;
 use upright_scalar::num_dual::HyperHyperDual64;
 use upright_scalar::Scalar;
-
-/// Entries kept before the cache is emptied (a few iterations' worth of points).
-const CACHE_LIMIT: usize = 8192;
 
 /// Expansion coefficients of every muscle's path at one `q` (n independent coordinates,
 /// m muscles).
@@ -222,7 +218,7 @@ impl PathTaylor {
 /// points.
 #[derive(Debug, Default)]
 pub struct PathCache {
-    map: Mutex<HashMap<Vec<u64>, Arc<PathTaylor>>>,
+    map: PointCache<PathTaylor>,
 }
 
 impl Clone for PathCache {
@@ -239,25 +235,7 @@ impl PathCache {
         if TypeId::of::<S>() == TypeId::of::<f64>() {
             return PathTaylor::values(model, &q0).lift(q, u);
         }
-        let key: Vec<u64> = q0.iter().map(|v| v.to_bits()).collect();
-        let hit = self
-            .map
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .get(&key)
-            .cloned();
-        let taylor = match hit {
-            Some(t) => t,
-            None => {
-                let t = Arc::new(PathTaylor::full(model, &q0));
-                let mut map = self.map.lock().unwrap_or_else(|p| p.into_inner());
-                if map.len() >= CACHE_LIMIT {
-                    map.clear();
-                }
-                map.insert(key, Arc::clone(&t));
-                t
-            }
-        };
+        let taylor = self.map.get_or_build(&q0, || PathTaylor::full(model, &q0));
         taylor.lift(q, u)
     }
 }
