@@ -6,6 +6,7 @@ pub mod analysis;
 pub mod dynamics_taylor;
 pub mod guess;
 pub mod muscle_driven;
+pub mod muscle_goals;
 pub mod muscle_predict;
 pub mod muscle_results;
 pub mod output;

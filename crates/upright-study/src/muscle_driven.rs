@@ -11,8 +11,11 @@
 //! `F̃ᵀ' = dF̃ᵀ/dt`. Path constraints, to be enforced at midpoints too: per coordinate,
 //! inverse dynamics (gravity, contact, passive coordinate forces and actuators included)
 //! minus `Σ_m r_m F_m` (moment arm times tendon force) = 0; then per compliant muscle the
-//! fibre-tendon equilibrium residual = 0. One integrand: `Σ_c w_c |c|^p` over the
-//! excitations and actuator controls (MocoControlGoal).
+//! fibre-tendon equilibrium residual = 0. One integrand per goal ([`MuscleGoal`]): the
+//! control effort `Σ_c w_c |c|^p` over the excitations and actuator controls
+//! (MocoControlGoal) and the seed's eq.-5.6 terms. Optional endpoint constraints: zero
+//! activation derivative (`e = a`) at the start and/or end; optional fixed normalised
+//! tendon forces at either end (from the static-posture problem, set in the task).
 //!
 //! Muscle paths come through [`PathCache`] and, for models without coordinate actuators,
 //! inverse dynamics through [`InverseDynamicsCache`]: expanded once per point and lifted
@@ -20,12 +23,13 @@
 //! [`crate::dynamics_taylor`]).
 
 use crate::dynamics_taylor::InverseDynamicsCache;
+use crate::muscle_goals::MuscleGoal;
 use crate::path_taylor::PathCache;
 use crate::torque_driven::Effort;
-use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use upright_model::dynamics::{center_of_mass, inverse_dynamics, kinematics, ForceSet};
 use upright_model::muscle::{DeGrooteFregly, Tendon};
 use upright_model::Model;
-use upright_ocp::{Bounds, OcpFunctions, OcpSpec, Point, Scalar, Trajectory};
+use upright_ocp::{Bounds, Endpoints, OcpFunctions, OcpSpec, Point, Scalar, Trajectory};
 
 /// Errors building the problem from a model.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -51,6 +55,9 @@ pub enum MuscleDrivenError {
     /// The model has no muscles.
     #[error("model `{0}` has no muscles")]
     NoMuscles(String),
+    /// A goal needs compliant tendons and the model has none.
+    #[error("goal `{0}` needs muscles with implicit compliant tendons (muscles.tendon = \"implicit\"); every muscle here has a rigid tendon")]
+    NeedsCompliantTendons(&'static str),
     /// A named control does not exist.
     #[error("model `{model}` has no muscle or actuator named `{name}`; it has: {known}")]
     UnknownControl {
@@ -76,8 +83,13 @@ pub struct MuscleTask {
     pub coordinate_bounds: Vec<Bounds>,
     /// Bound on every acceleration (rad/s² or m/s²).
     pub max_acceleration: f64,
-    /// Weight of the control effort.
-    pub effort_weight: f64,
+    /// Factor (weight × scale) of each goal, in the problem's goal order.
+    pub goal_factors: Vec<f64>,
+    /// Normalised tendon force of every compliant muscle (state order) at the start, when
+    /// fixed.
+    pub tendon_forces_start: Option<Vec<f64>>,
+    /// The same at the end.
+    pub tendon_forces_end: Option<Vec<f64>>,
 }
 
 /// The problem's functions.
@@ -87,7 +99,9 @@ pub struct MuscleDriven {
     muscles: Vec<DeGrooteFregly>,
     /// Muscles (indices) with an implicit compliant tendon, in state order.
     compliant: Vec<usize>,
-    effort: Effort,
+    goals: Vec<MuscleGoal>,
+    /// Zero activation derivative at the start, at the end.
+    activation_rest: (bool, bool),
     paths: PathCache,
     dynamics: InverseDynamicsCache,
 }
@@ -114,12 +128,12 @@ pub struct MusclePoint {
 
 impl MuscleDriven {
     /// Binds `model` with one set of DGF properties per muscle (model order, already
-    /// validated), the effort's per-control weights by name (default 1) and exponent.
+    /// validated) and the objective's terms (see [`MuscleDriven::effort`] for the control
+    /// effort's weights by name).
     pub fn new(
         model: Model,
         muscles: Vec<DeGrooteFregly>,
-        control_weights: &[(String, f64)],
-        exponent: f64,
+        goals: Vec<MuscleGoal>,
     ) -> Result<Self, MuscleDrivenError> {
         if model.muscles.is_empty() {
             return Err(MuscleDrivenError::NoMuscles(model.name.clone()));
@@ -150,7 +164,33 @@ impl MuscleDriven {
                 }
             }
         }
-        let names = control_names(&model);
+        if compliant.is_empty() {
+            if let Some(g) = goals
+                .iter()
+                .find(|g| matches!(g, MuscleGoal::SquaredTendonForceDerivatives))
+            {
+                return Err(MuscleDrivenError::NeedsCompliantTendons(g.name()));
+            }
+        }
+        Ok(Self {
+            model,
+            muscles,
+            compliant,
+            goals,
+            activation_rest: (false, false),
+            paths: PathCache::default(),
+            dynamics: InverseDynamicsCache::default(),
+        })
+    }
+
+    /// The control-effort term for `model`: per-control weights by name (muscles and
+    /// coordinate actuators; default 1) and exponent.
+    pub fn effort(
+        model: &Model,
+        control_weights: &[(String, f64)],
+        exponent: f64,
+    ) -> Result<Effort, MuscleDrivenError> {
+        let names = control_names(model);
         let mut weights = vec![1.0; names.len()];
         for (name, w) in control_weights {
             let Some(i) = names.iter().position(|n| n == name) else {
@@ -162,14 +202,19 @@ impl MuscleDriven {
             };
             weights[i] = *w;
         }
-        Ok(Self {
-            model,
-            muscles,
-            compliant,
-            effort: Effort { weights, exponent },
-            paths: PathCache::default(),
-            dynamics: InverseDynamicsCache::default(),
-        })
+        Ok(Effort { weights, exponent })
+    }
+
+    /// With zero activation derivatives (every excitation equal to its activation) at the
+    /// start and/or the end.
+    pub fn with_activation_rest(mut self, start: bool, end: bool) -> Self {
+        self.activation_rest = (start, end);
+        self
+    }
+
+    /// The objective's terms, in integrand order.
+    pub fn goals(&self) -> &[MuscleGoal] {
+        &self.goals
     }
 
     /// The model.
@@ -194,8 +239,9 @@ impl MuscleDriven {
 
     /// The description: start and end at rest at the task's postures, coordinate path
     /// bounds, activations within the excitation bounds (free at the start), normalised
-    /// tendon forces within [0, 5], accelerations within `±max_acceleration`, the
-    /// residuals as path constraints and the effort integral.
+    /// tendon forces within [0, 5] (fixed at the ends the task fixes), accelerations
+    /// within `±max_acceleration`, the residuals as path constraints, the activation-rest
+    /// endpoint constraints and one integral per goal (`task.goal_factors` in goal order).
     pub fn spec(&self, task: &MuscleTask) -> OcpSpec {
         let m = &self.model;
         let names = m.dof_names();
@@ -222,11 +268,17 @@ impl MuscleDriven {
                 Bounds::new(p.min_control, p.max_control),
             );
         }
-        for &k in &self.compliant {
+        for (j, &k) in self.compliant.iter().enumerate() {
             s = s.state(
                 &format!("{}/normalized_tendon_force", m.muscles[k].name),
                 Bounds::new(0.0, 5.0),
             );
+            if let Some(f) = &task.tendon_forces_start {
+                s = s.initial(Bounds::fixed(f[j]));
+            }
+            if let Some(f) = &task.tendon_forces_end {
+                s = s.r#final(Bounds::fixed(f[j]));
+            }
         }
         for (mu, p) in m.muscles.iter().zip(&self.muscles) {
             s = s.control(&mu.name, Bounds::new(p.min_control, p.max_control));
@@ -255,13 +307,30 @@ impl MuscleDriven {
                 Bounds::fixed(0.0),
             );
         }
-        s.integral_cost("control_effort", task.effort_weight)
+        for (end, on) in [
+            ("start", self.activation_rest.0),
+            ("end", self.activation_rest.1),
+        ] {
+            if on {
+                for mu in &m.muscles {
+                    s = s.endpoint_constraint(
+                        &format!("{}/activation_rate_{end}", mu.name),
+                        Bounds::fixed(0.0),
+                    );
+                }
+            }
+        }
+        for (g, &w) in self.goals.iter().zip(&task.goal_factors) {
+            s = s.integral_cost(g.name(), w);
+        }
+        s
     }
 
     /// A guess from coordinates `q[i]` at `times[i]`: speeds and accelerations by central
-    /// differences; activations and excitations all `activation`; normalised tendon
-    /// forces at fibre-tendon equilibrium (0.1 where there is none).
-    pub fn guess(&self, times: &[f64], q: &[Vec<f64>], activation: f64) -> Trajectory {
+    /// differences; activations and excitations `activations[i]` (one per muscle, clamped
+    /// to the excitation bounds); normalised tendon forces at fibre-tendon equilibrium
+    /// (0.1 where there is none).
+    pub fn guess(&self, times: &[f64], q: &[Vec<f64>], activations: &[Vec<f64>]) -> Trajectory {
         let m = &self.model;
         let k = times.len();
         let u = crate::guess::central_differences(times, q);
@@ -274,7 +343,8 @@ impl MuscleDriven {
             let act: Vec<f64> = self
                 .muscles
                 .iter()
-                .map(|p| activation.clamp(p.min_control, p.max_control))
+                .zip(&activations[i])
+                .map(|(p, a)| a.clamp(p.min_control, p.max_control))
                 .collect();
             x.extend_from_slice(&act);
             if !self.compliant.is_empty() {
@@ -353,6 +423,30 @@ impl MuscleDriven {
     }
 }
 
+impl MuscleDriven {
+    /// `Σ_m (F_m / F_max,m)²`: compliant muscles' normalised tendon forces are states;
+    /// rigid tendons carry the fibre's force along the path.
+    fn squared_tendon_forces<S: Scalar>(&self, p: &Point<'_, S>) -> S {
+        let n = self.model.ndof();
+        let nm = self.model.muscles.len();
+        let mut sum = S::cst(0.0);
+        let rigid = self.compliant.len() < nm;
+        let paths = rigid.then(|| self.paths.paths(&self.model, &p.x[..n], &p.x[n..2 * n]));
+        for k in 0..nm {
+            let f = match self.compliant.iter().position(|&i| i == k) {
+                Some(j) => p.x[2 * n + nm + j],
+                None => {
+                    let Some(paths) = &paths else { continue };
+                    let o = self.muscle_outputs(k, paths.lengths[k], paths.speeds[k], p.x, p.u);
+                    o.tendon_force * (1.0 / self.muscles[k].max_isometric_force)
+                }
+            };
+            sum += f * f;
+        }
+        sum
+    }
+}
+
 /// The names of the effort's controls: muscles, then actuators.
 fn control_names(model: &Model) -> Vec<String> {
     model
@@ -412,17 +506,53 @@ impl OcpFunctions for MuscleDriven {
     }
 
     fn integrands<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
-        let e = &self.effort;
-        out[0] = p.u[..self.n_effort()]
-            .iter()
-            .zip(&e.weights)
-            .fold(S::cst(0.0), |a, (&c, &w)| {
-                let sq = c * c;
-                a + if e.exponent == 2.0 {
-                    sq * w
-                } else {
-                    sq.powf(0.5 * e.exponent) * w
+        let n = self.model.ndof();
+        let nm = self.model.muscles.len();
+        let na = self.model.actuators.len();
+        let nc = self.compliant.len();
+        let sum_sq = |v: &[S]| v.iter().fold(S::cst(0.0), |a, &c| a + c * c);
+        for (o, g) in out.iter_mut().zip(&self.goals) {
+            *o = match g {
+                MuscleGoal::ControlEffort(e) => p.u[..self.n_effort()].iter().zip(&e.weights).fold(
+                    S::cst(0.0),
+                    |a, (&c, &w)| {
+                        let sq = c * c;
+                        a + if e.exponent == 2.0 {
+                            sq * w
+                        } else {
+                            sq.powf(0.5 * e.exponent) * w
+                        }
+                    },
+                ),
+                MuscleGoal::SquaredActivations => sum_sq(&p.x[2 * n..2 * n + nm]),
+                MuscleGoal::SquaredTendonForces => self.squared_tendon_forces(p),
+                MuscleGoal::ComBaseOfSupport { target_x } => {
+                    let zeros = vec![S::cst(0.0); n];
+                    let kin = kinematics(&self.model, &p.x[..n], &zeros, &zeros);
+                    let d = center_of_mass(&self.model, &kin).position.x - *target_x;
+                    d * d
                 }
-            });
+                MuscleGoal::SquaredAccelerations => sum_sq(&p.u[nm + na..nm + na + n]),
+                MuscleGoal::SquaredTendonForceDerivatives => {
+                    sum_sq(&p.u[nm + na + n..nm + na + n + nc])
+                }
+            };
+        }
+    }
+
+    fn endpoint_constraints<S: Scalar>(&self, e: &Endpoints<'_, S>, out: &mut [S]) {
+        let n = self.model.ndof();
+        let mut i = 0;
+        for (on, x, u) in [
+            (self.activation_rest.0, e.x0, e.u0),
+            (self.activation_rest.1, e.xf, e.uf),
+        ] {
+            if on {
+                for (k, m) in self.muscles.iter().enumerate() {
+                    out[i] = m.activation_derivative(u[k], x[2 * n + k]);
+                    i += 1;
+                }
+            }
+        }
     }
 }

@@ -3,6 +3,8 @@
 //! problem transcribed, first guess built.
 
 use crate::muscle_driven::{MuscleDriven, MuscleTask};
+use crate::muscle_goals::MuscleGoal;
+use crate::static_posture::{PostureSolution, StaticPosture};
 use crate::study::{Constraint, Goal, Study};
 use upright_model::{read_file, Model, ReadOptions};
 use upright_ocp::{
@@ -28,6 +30,8 @@ pub struct MusclePrepared {
     pub guess: Trajectory,
     /// Solver settings.
     pub settings: SolverSettings,
+    /// The static postures solved for end conditions (`task.initial` / `task.final`).
+    pub statics: Vec<(String, PostureSolution)>,
 }
 
 /// Every coordinate's value from `map` (key `what`, e.g. `task.initial`), in model order.
@@ -102,12 +106,14 @@ pub fn prepare_muscle(
         .iter()
         .map(|&c| Bounds::new(model.coordinates[c].range[0], model.coordinates[c].range[1]))
         .collect();
+    let mut static_ends = (false, false);
+    let mut rest = (false, false);
     for (i, c) in study.constraints.iter().enumerate() {
         let key = format!("{file}: constraints[{i}]");
         match c {
             Constraint::ContactForce { .. } => {
                 return Err(format!(
-                    "{key}: contact-force constraints are not supported in a muscle-driven prediction yet; accepted: coordinate-bounds"
+                    "{key}: contact-force constraints are not supported in a muscle-driven prediction yet; accepted: coordinate-bounds, static-tendon-forces, activation-rest"
                 ))
             }
             Constraint::CoordinateBounds {
@@ -129,6 +135,14 @@ pub fn prepare_muscle(
                 let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.upper);
                 coordinate_bounds[d] = Bounds::new(lo, hi);
             }
+            Constraint::StaticTendonForces { at } => {
+                static_ends.0 |= at.start();
+                static_ends.1 |= at.end();
+            }
+            Constraint::ActivationRest { at } => {
+                rest.0 |= at.start();
+                rest.1 |= at.end();
+            }
         }
     }
     for (i, n) in model.dof_names().iter().enumerate() {
@@ -142,29 +156,77 @@ pub fn prepare_muscle(
             }
         }
     }
-    let mut effort_weight = 0.0;
-    let mut control_weights = Vec::new();
-    let mut exponent = 2.0;
+    let mut goals = Vec::new();
+    let mut goal_factors = Vec::new();
     for (i, g) in study.goals.iter().enumerate() {
-        match g {
+        let goal = match g {
             Goal::ControlEffort {
-                weight,
-                exponent: p,
-                weights,
+                exponent, weights, ..
             } => {
-                effort_weight += weight;
-                exponent = *p;
-                control_weights = weights.iter().map(|(k, v)| (k.clone(), *v)).collect();
+                let named: Vec<(String, f64)> =
+                    weights.iter().map(|(k, v)| (k.clone(), *v)).collect();
+                MuscleGoal::ControlEffort(
+                    MuscleDriven::effort(&model, &named, *exponent)
+                        .map_err(|e| format!("{file}: goals[{i}]: {e}"))?,
+                )
             }
-            Goal::SquaredAccelerations { .. } => {
-                return Err(format!(
-                    "{file}: goals[{i}] (squared-accelerations) is not supported in a muscle-driven prediction yet; accepted: control-effort"
-                ))
-            }
+            Goal::SquaredAccelerations { .. } => MuscleGoal::SquaredAccelerations,
+            Goal::SquaredActivations { .. } => MuscleGoal::SquaredActivations,
+            Goal::SquaredTendonForces { .. } => MuscleGoal::SquaredTendonForces,
+            Goal::ComBaseOfSupport {
+                base_of_support: [a, b],
+                ..
+            } => MuscleGoal::ComBaseOfSupport {
+                target_x: 0.5 * (a + b),
+            },
+            Goal::SquaredTendonForceDerivatives { .. } => MuscleGoal::SquaredTendonForceDerivatives,
+        };
+        if goals.iter().any(|o: &MuscleGoal| o.name() == goal.name()) {
+            return Err(format!(
+                "{file}: goals[{i}]: a second `{}` goal; give each goal type once",
+                g.type_name()
+            ));
         }
+        goals.push(goal);
+        goal_factors.push(g.factor());
     }
-    let functions = MuscleDriven::new(model.clone(), muscles, &control_weights, exponent)
-        .map_err(|e| format!("{file}: {e}"))?;
+    let functions = MuscleDriven::new(model.clone(), muscles.clone(), goals)
+        .map_err(|e| format!("{file}: {e}"))?
+        .with_activation_rest(rest.0, rest.1);
+    if (static_ends.0 || static_ends.1) && functions.compliant().is_empty() {
+        return Err(format!(
+            "{file}: a static-tendon-forces constraint needs compliant tendons; accepted: muscles.tendon = \"implicit\""
+        ));
+    }
+    let mut statics = Vec::new();
+    let mut static_forces = |q: &[f64], what: &str| -> Result<Vec<f64>, String> {
+        let sp = StaticPosture::new(model.clone(), muscles.clone(), q.to_vec())
+            .map_err(|e| format!("{file}: {e}"))?;
+        let sol = sp.solve(&study.solver.settings()).map_err(|e| {
+            format!("{file}: static posture at `{what}` (static-tendon-forces): {e}")
+        })?;
+        if !sol.converged {
+            return Err(format!(
+                "{file}: static posture at `{what}` (static-tendon-forces) did not converge: {}; the muscles may be unable to hold that posture",
+                sol.status
+            ));
+        }
+        let f = functions
+            .compliant()
+            .iter()
+            .map(|&k| sol.normalized_tendon_forces[k])
+            .collect();
+        statics.push((what.to_string(), sol));
+        Ok(f)
+    };
+    let tendon_forces_start = match static_ends.0 {
+        true => Some(static_forces(&q_start, "task.initial")?),
+        false => None,
+    };
+    let tendon_forces_end = match static_ends.1 {
+        true => Some(static_forces(&q_end, "task.final")?),
+        false => None,
+    };
     let (dmin, dmax, dguess) = task_spec
         .duration
         .range()
@@ -175,7 +237,9 @@ pub fn prepare_muscle(
         q_end: q_end.clone(),
         coordinate_bounds,
         max_acceleration: task_spec.max_acceleration,
-        effort_weight,
+        goal_factors,
+        tendon_forces_start,
+        tendon_forces_end,
     };
     let ocp_spec = functions.spec(&task);
     let mut ts = TranscriptionSettings::new(mesh.scheme(), mesh.intervals);
@@ -200,7 +264,24 @@ pub fn prepare_muscle(
                 .collect::<Vec<f64>>(),
         );
     }
-    let guess = functions.guess(&times, &qs, ga);
+    // Activations of the first guess: the static postures' where they were solved
+    // (linear between the two, or constant from one), else `task.guess_activation`.
+    let nm = model.muscles.len();
+    let start_act = statics.iter().find(|(w, _)| w == "task.initial");
+    let end_act = statics.iter().find(|(w, _)| w == "task.final");
+    let (a0, a1) = match (start_act, end_act) {
+        (Some((_, s)), Some((_, e))) => (s.activations.clone(), e.activations.clone()),
+        (Some((_, s)), None) => (s.activations.clone(), s.activations.clone()),
+        (None, Some((_, e))) => (e.activations.clone(), e.activations.clone()),
+        (None, None) => (vec![ga; nm], vec![ga; nm]),
+    };
+    let acts: Vec<Vec<f64>> = (0..rows)
+        .map(|r| {
+            let f = r as f64 / (rows - 1) as f64;
+            a0.iter().zip(&a1).map(|(a, b)| a + (b - a) * f).collect()
+        })
+        .collect();
+    let guess = functions.guess(&times, &qs, &acts);
     let settings = study.solver.settings();
     Ok(MusclePrepared {
         parameters: parameters.to_vec(),
@@ -211,6 +292,7 @@ pub fn prepare_muscle(
         transcription,
         guess,
         settings,
+        statics,
     })
 }
 

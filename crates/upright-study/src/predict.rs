@@ -90,6 +90,12 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
                 let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(range[1]);
                 coordinate_bounds.push((d, Bounds::new(lo, hi)));
             }
+            other => {
+                return Err(format!(
+                    "{file}: constraints[{i}] ({}) needs a muscle-driven model ([muscles] section); a torque-driven prediction accepts: contact-force, coordinate-bounds",
+                    other.type_name()
+                ))
+            }
         }
     }
     let planted_names: Vec<String> = if task_spec.planted.is_empty() {
@@ -145,7 +151,13 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
                 exponent = *p;
                 actuator_weights = w.iter().map(|(k, v)| (k.clone(), *v)).collect();
             }
-            Goal::SquaredAccelerations { weight } => weights.1 += weight,
+            Goal::SquaredAccelerations { .. } => weights.1 += g.factor(),
+            other => {
+                return Err(format!(
+                    "{file}: goal `{}` needs a muscle-driven model ([muscles] section); a torque-driven prediction accepts: control-effort, squared-accelerations",
+                    other.type_name()
+                ))
+            }
         }
     }
     let functions = TorqueDriven::new(model.clone(), &sphere_bounds, &actuator_weights, exponent)

@@ -1,5 +1,7 @@
 //! Constraints beyond the end postures and zero end speeds: contact-force bounds on
-//! named spheres, coordinate bounds overriding the model's ranges.
+//! named spheres, coordinate bounds overriding the model's ranges, and the end conditions
+//! of a muscle-driven motion between static postures (the seed's section 5.2.5):
+//! normalised tendon forces from the static-posture problem, activations at rest.
 
 use super::value::Quantity;
 use serde::Deserialize;
@@ -28,6 +30,43 @@ pub enum Constraint {
         /// Upper bound (rad or m, or `"<n>deg"`).
         max: Option<Quantity>,
     },
+    /// Every compliant muscle's normalised tendon force at the named end(s) equal to the
+    /// static-posture problem's (the seed's eq. 5.7: least Σ a² holding the end posture
+    /// still). Needs implicit compliant tendons.
+    StaticTendonForces {
+        /// `start`, `end` or `both`.
+        at: Ends,
+    },
+    /// Zero activation derivative at the named end(s): every muscle's excitation equals
+    /// its activation there, so the motion starts (or ends) from settled muscles.
+    ActivationRest {
+        /// `start`, `end` or `both`.
+        at: Ends,
+    },
+}
+
+/// Which end(s) of the motion a constraint applies to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Ends {
+    /// The initial time.
+    Start,
+    /// The final time.
+    End,
+    /// Both.
+    Both,
+}
+
+impl Ends {
+    /// Whether the start is included.
+    pub fn start(self) -> bool {
+        matches!(self, Ends::Start | Ends::Both)
+    }
+
+    /// Whether the end is included.
+    pub fn end(self) -> bool {
+        matches!(self, Ends::End | Ends::Both)
+    }
 }
 
 impl Constraint {
@@ -63,6 +102,17 @@ impl Constraint {
                 }
                 Ok(())
             }
+            Constraint::StaticTendonForces { .. } | Constraint::ActivationRest { .. } => Ok(()),
+        }
+    }
+
+    /// The type as written in a study file.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Constraint::ContactForce { .. } => "contact-force",
+            Constraint::CoordinateBounds { .. } => "coordinate-bounds",
+            Constraint::StaticTendonForces { .. } => "static-tendon-forces",
+            Constraint::ActivationRest { .. } => "activation-rest",
         }
     }
 }

@@ -19,9 +19,9 @@ mod sweep;
 mod task;
 mod value;
 
-pub use constraints::Constraint;
+pub use constraints::{Constraint, Ends};
 pub use first_guess::{FirstGuess, ViaPosture};
-pub use goals::Goal;
+pub use goals::{Goal, GOAL_TYPES};
 pub use mesh::{MeshSpec, Transcription};
 pub use muscles::{MuscleSpec, TendonChoice};
 pub use posture::{solve_posture, Phase, PostureSpec, Postures};
@@ -152,7 +152,7 @@ impl Study {
             ));
         }
         if self.goals.is_empty() {
-            return Err(format!("{file}: a prediction needs at least one [[goals]] entry (type = \"control-effort\" or \"squared-accelerations\")"));
+            return Err(format!("{file}: a prediction needs at least one [[goals]] entry (type = one of {GOAL_TYPES})"));
         }
         for (i, g) in self.goals.iter().enumerate() {
             g.check(i).map_err(|e| format!("{file}: {e}"))?;

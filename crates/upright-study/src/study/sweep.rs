@@ -96,10 +96,7 @@ impl Study {
                     .iter_mut()
                     .find(|g| g.name() == *goal)
                     .ok_or_else(|| format!("parameter `{name}`: the study has no goal `{goal}`"))?;
-                match g {
-                    super::Goal::ControlEffort { weight, .. }
-                    | super::Goal::SquaredAccelerations { weight } => *weight = value,
-                }
+                *g.weight_mut() = value;
             }
             _ => {
                 return Err(format!(
