@@ -1,4 +1,6 @@
-//! `upright ioc`: inverse optimal control on a study file (the seed's general case).
+//! `upright ioc`: inverse optimal control on a study file: the seed's general case
+//! (`studies/ioc_general.toml`) or the muscle-driven squat-to-stand (a file with a
+//! top-level `study = "..."` naming its lower-level study, `studies/ioc_squat.toml`).
 //!
 //! Reads the study (TOML), generates the ground truth, runs the bilevel loop for one seed
 //! (`--seed`) or for every seed of the study, and writes `summary.json`, `history.csv`
@@ -13,10 +15,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use upright_ioc::bilevel::{run as run_bilevel, BilevelResult};
+use upright_ioc::bilevel::{run as run_bilevel, BilevelResult, LowerLevel};
 use upright_ioc::general::{weight_error, GeneralCase};
-use upright_ioc::study::GeneralStudy;
+use upright_ioc::study::{GeneralStudy, UpperLevel};
 use upright_ioc::OptimizerKind;
+use upright_study::ioc_squat::{SquatCase, SquatIocStudy};
 
 /// Arguments of `upright ioc`.
 #[derive(Debug, Args)]
@@ -83,12 +86,14 @@ struct SeedResult {
     seed: u64,
     result: BilevelResult,
     error: f64,
+    /// Case-specific figures (name, value), also table columns.
+    extra: Vec<(String, f64)>,
 }
 
 impl SeedResult {
     fn summary(&self, optimizer: OptimizerKind, truth: &[f64]) -> serde_json::Value {
         let r = &self.result;
-        json!({
+        let mut v = json!({
             "seed": self.seed,
             "optimizer": optimizer.name(),
             "truth": truth,
@@ -99,7 +104,11 @@ impl SeedResult {
             "best_loss": r.best_loss,
             "solve_seconds": r.seconds,
             "lower_level_seconds": r.history.iter().map(|h| h.seconds).sum::<f64>(),
-        })
+        });
+        for (k, x) in &self.extra {
+            v[k] = json!(x);
+        }
+        v
     }
 }
 
@@ -116,15 +125,21 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 
 /// The seed's table 5.1: per seed the recovered weights, e_r and the number of
 /// lower-level solves, then mean and standard deviation.
-fn table(results: &[SeedResult], truth: &[f64], optimizer: OptimizerKind) -> String {
+fn table(results: &[SeedResult], case: &str, truth: &[f64], optimizer: OptimizerKind) -> String {
     let d = truth.len();
     let names: Vec<String> = (1..=d).map(|i| format!("w{i}")).collect();
+    let extra: Vec<&str> = results
+        .first()
+        .map(|r| r.extra.iter().map(|(k, _)| k.as_str()).collect())
+        .unwrap_or_default();
+    let extra_head: String = extra.iter().map(|k| format!(" {k} |")).collect();
     let mut s = format!(
-        "Recovered weights of the general case ({}); truth w = ({}).\n\n| Seed | {} | e_r | Lower-level solves |\n|---|{}---|---|\n",
+        "Recovered weights of {case} ({}); truth w = ({}).\n\n| Seed | {} | e_r | Lower-level solves |{extra_head}\n|---|{}---|---|{}\n",
         optimizer.name(),
         truth.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", "),
         names.join(" | "),
-        "---|".repeat(d)
+        "---|".repeat(d),
+        "---|".repeat(extra.len())
     );
     for r in results {
         let w: Vec<String> = r
@@ -133,8 +148,9 @@ fn table(results: &[SeedResult], truth: &[f64], optimizer: OptimizerKind) -> Str
             .iter()
             .map(|v| format!("{v:.4}"))
             .collect();
+        let x: String = r.extra.iter().map(|(_, v)| format!(" {v:.4} |")).collect();
         s += &format!(
-            "| {} | {} | {:.4} | {} |\n",
+            "| {} | {} | {:.4} | {} |{x}\n",
             r.seed,
             w.join(" | "),
             r.error,
@@ -153,8 +169,14 @@ fn table(results: &[SeedResult], truth: &[f64], optimizer: OptimizerKind) -> Str
     }
     let (em, esd) = col(&|r| r.error);
     let (nm, nsd) = col(&|r| r.result.history.len() as f64);
+    let (mut xm, mut xsd) = (String::new(), String::new());
+    for j in 0..extra.len() {
+        let (m, sd) = col(&|r| r.extra.get(j).map_or(f64::NAN, |e| e.1));
+        xm += &format!(" {m:.4} |");
+        xsd += &format!(" {sd:.4} |");
+    }
     s += &format!(
-        "| Mean | {} | {em:.4} | {nm:.1} |\n| SD | {} | {esd:.4} | {nsd:.1} |\n",
+        "| Mean | {} | {em:.4} | {nm:.1} |{xm}\n| SD | {} | {esd:.4} | {nsd:.1} |{xsd}\n",
         mean_row.join(" | "),
         sd_row.join(" | ")
     );
@@ -165,19 +187,106 @@ fn write(path: &Path, text: &str) -> Result<(), CliError> {
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
 }
 
-/// Runs `upright ioc`.
+/// A case ready for the bilevel loop.
+struct Case<'a, L> {
+    lower: &'a L,
+    upper: UpperLevel<'a>,
+    truth: Vec<f64>,
+    /// What the table calls the case.
+    title: &'static str,
+    /// Case-specific figures at a seed's best weights.
+    extra: &'a (dyn Fn(&BilevelResult) -> Vec<(String, f64)> + Sync),
+}
+
+/// Runs `upright ioc`: the squat-to-stand case when the file names a lower-level
+/// `study`, else the general case.
 pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
-    let study = read_study(&args.study)?;
-    let kind = args.optimizer.map(OptimizerArg::kind);
-    let optimizer = kind.unwrap_or(study.upper.optimizer);
-    let truth = study.truth_weights();
+    let text = std::fs::read_to_string(&args.study)
+        .map_err(|e| format!("cannot read study file {}: {e}", args.study.display()))?;
+    let keys: toml::Table =
+        toml::from_str(&text).map_err(|e| format!("{}: {e}", args.study.display()))?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
-    let case = GeneralCase::new(truth, study.lower.intervals)
+    if keys.contains_key("study") {
+        let study = SquatIocStudy::read(&args.study)?;
+        if !args.quiet {
+            eprintln!(
+                "ground truth: {} with w = {:?}, {} trial(s) with {} deg noise ...",
+                study.lower_study_path().display(),
+                study.truth.weights,
+                study.truth.trials,
+                study.truth.noise_deg
+            );
+        }
+        let case = SquatCase::new(&study)?;
+        let names = case.coordinate_names().to_vec();
+        let floor = case.noise_floor_deg();
+        if !args.quiet {
+            eprintln!(
+                "goals (weight order): {}; measured RMSE against the truth (noise floor): {}",
+                case.goal_names().join(", "),
+                names
+                    .iter()
+                    .zip(&floor)
+                    .map(|(n, v)| format!("{n} {v:.3} deg"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        let extra = |r: &BilevelResult| -> Vec<(String, f64)> {
+            let mut out = Vec::new();
+            let sol = case.predict(&r.best_weights, None).ok();
+            let Some(tr) = sol.as_ref().and_then(|s| s.trajectory()) else {
+                return names
+                    .iter()
+                    .map(|n| (format!("rmse_{n}_deg"), f64::NAN))
+                    .collect();
+            };
+            let (vs_data, vs_truth) = case.rmse_deg(tr);
+            for (n, v) in names.iter().zip(vs_data) {
+                out.push((format!("rmse_{n}_deg"), v));
+            }
+            for (n, v) in names.iter().zip(vs_truth) {
+                out.push((format!("rmse_truth_{n}_deg"), v));
+            }
+            out
+        };
+        return run_case(
+            args,
+            &Case {
+                lower: &case,
+                upper: study.upper_level(),
+                truth: study.truth.weights.clone(),
+                title: "the squat-to-stand (eq. 5.6)",
+                extra: &extra,
+            },
+        );
+    }
+    let study = read_study(&args.study)?;
+    let case = GeneralCase::new(study.truth_weights(), study.lower.intervals)
         .ok_or("the ground-truth solve of eq. 5.4 did not converge")?
         .with_start(study.lower.start);
+    run_case(
+        args,
+        &Case {
+            lower: &case,
+            upper: study.upper_level(),
+            truth: study.truth.weights.clone(),
+            title: "the general case",
+            extra: &|_| Vec::new(),
+        },
+    )
+}
+
+/// The bilevel loop over the seeds of `c`, and every file it writes.
+fn run_case<L: LowerLevel>(args: &IocArgs, c: &Case<'_, L>) -> Result<ExitCode, CliError> {
+    let kind = args.optimizer.map(OptimizerArg::kind);
+    let optimizer = kind.unwrap_or(c.upper.upper.optimizer);
+    let truth = c.truth.clone();
+    let study = c.upper;
     let single = args.seed.is_some();
     let seeds: Vec<u64> = args.seed.map_or(study.upper.seeds.clone(), |s| vec![s]);
+    let case = c.lower;
     let history_of = |seed: u64| -> PathBuf {
         if single {
             args.out.join("history.csv")
@@ -205,7 +314,7 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
                 settings.progress = !args.quiet;
                 settings.label = format!("seed {seed}: ");
                 let hist = history_of(seed);
-                let r = run_bilevel(&case, &settings, Some(&hist))
+                let r = run_bilevel(case, &settings, Some(&hist))
                     .map_err(|e| format!("history {}: {e}", hist.display()))
                     .map(|result| {
                         let error = weight_error(&result.best_weights, &truth);
@@ -217,10 +326,12 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
                                 result.seconds
                             );
                         }
+                        let extra = (c.extra)(&result);
                         SeedResult {
                             seed,
                             result,
                             error,
+                            extra,
                         }
                     });
                 if let Ok(mut v) = results.lock() {
@@ -253,7 +364,11 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
         return Ok(ExitCode::SUCCESS);
     }
     // The multi-seed run: per-seed summaries, the combined history, the table.
-    let mut combined = String::from("seed,w1,w2,w3,w4,loss,status,iterations,seconds\n");
+    let w_names: Vec<String> = (1..=truth.len()).map(|i| format!("w{i}")).collect();
+    let mut combined = format!(
+        "seed,{},loss,status,iterations,seconds\n",
+        w_names.join(",")
+    );
     for r in &done {
         write(
             &args
@@ -303,7 +418,7 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
         &args.out.join("summary.json"),
         &serde_json::to_string_pretty(&summary)?,
     )?;
-    let t = table(&done, &truth, optimizer);
+    let t = table(&done, c.title, &truth, optimizer);
     write(&args.out.join("table.md"), &t)?;
     print!("{t}");
     println!("\n{} seeds in {wall:.1} s", done.len());

@@ -171,29 +171,90 @@ impl BayesStudy {
     }
 }
 
+/// Checks `truth.weights`: `expected` values (what `problem` has), finite, >= 0, summing
+/// to 1.
+pub fn check_simplex_weights(w: &[f64], expected: usize, problem: &str) -> Result<(), String> {
+    if w.len() != expected {
+        return Err(format!(
+            "truth.weights: {} values given, {problem} has {expected} weights",
+            w.len()
+        ));
+    }
+    if w.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+        return Err(format!("truth.weights: {w:?} must be finite and >= 0"));
+    }
+    let sum: f64 = w.iter().sum();
+    if (sum - 1.0).abs() > 1e-9 {
+        return Err(format!("truth.weights: {w:?} sum to {sum}, not 1"));
+    }
+    Ok(())
+}
+
 impl GeneralStudy {
     /// Checks the values, naming the first key out of range.
     pub fn validate(&self) -> Result<(), String> {
-        let w = &self.truth.weights;
-        if w.len() != 4 {
-            return Err(format!(
-                "truth.weights: {} values given, eq. 5.4 has 4 weights",
-                w.len()
-            ));
-        }
-        if w.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
-            return Err(format!("truth.weights: {w:?} must be finite and >= 0"));
-        }
-        let sum: f64 = w.iter().sum();
-        if (sum - 1.0).abs() > 1e-9 {
-            return Err(format!("truth.weights: {w:?} sum to {sum}, not 1"));
-        }
+        check_simplex_weights(&self.truth.weights, 4, "eq. 5.4")?;
         if self.lower.intervals < 2 {
             return Err(format!(
                 "lower.intervals: {} (at least 2)",
                 self.lower.intervals
             ));
         }
+        self.upper_level().validate()
+    }
+
+    /// The tables of the upper level.
+    pub fn upper_level(&self) -> UpperLevel<'_> {
+        UpperLevel {
+            upper: &self.upper,
+            bayes: &self.bayes,
+            pso: &self.pso,
+            ga: &self.ga,
+        }
+    }
+
+    /// The truth weights as an array (call [`GeneralStudy::validate`] first).
+    pub fn truth_weights(&self) -> [f64; 4] {
+        let mut t = [0.0; 4];
+        for (a, b) in t.iter_mut().zip(&self.truth.weights) {
+            *a = *b;
+        }
+        t
+    }
+
+    /// The optimiser settings with `kind` overriding the study's choice when given.
+    pub fn optimizer(&self, kind: Option<OptimizerKind>) -> OptimizerSettings {
+        self.upper_level().optimizer(kind)
+    }
+
+    /// The settings of one run with `seed` (see [`UpperLevel::run_settings`]).
+    pub fn run_settings(
+        &self,
+        seed: u64,
+        kind: Option<OptimizerKind>,
+        budget: Option<usize>,
+    ) -> BilevelSettings {
+        self.upper_level().run_settings(seed, kind, budget)
+    }
+}
+
+/// The upper-level tables every inverse-optimal-control study file shares (`[upper]`,
+/// `[bayes]`, `[pso]`, `[ga]`): checked and turned into run settings in one place.
+#[derive(Debug, Clone, Copy)]
+pub struct UpperLevel<'a> {
+    /// `[upper]`.
+    pub upper: &'a Upper,
+    /// `[bayes]`.
+    pub bayes: &'a BayesStudy,
+    /// `[pso]`.
+    pub pso: &'a PsoSettings,
+    /// `[ga]`.
+    pub ga: &'a GaSettings,
+}
+
+impl UpperLevel<'_> {
+    /// Checks the values, naming the first key out of range.
+    pub fn validate(&self) -> Result<(), String> {
         if self.upper.budget == 0 {
             return Err("upper.budget: 0 (at least 1)".into());
         }
@@ -232,15 +293,6 @@ impl GeneralStudy {
             return Err("ga.population (at least 2) and ga.generations (at least 1)".into());
         }
         Ok(())
-    }
-
-    /// The truth weights as an array (call [`GeneralStudy::validate`] first).
-    pub fn truth_weights(&self) -> [f64; 4] {
-        let mut t = [0.0; 4];
-        for (a, b) in t.iter_mut().zip(&self.truth.weights) {
-            *a = *b;
-        }
-        t
     }
 
     /// The optimiser settings with `kind` overriding the study's choice when given.

@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod dynamics_taylor;
 pub mod guess;
+pub mod ioc_squat;
 pub mod muscle_driven;
 pub mod muscle_goals;
 pub mod muscle_predict;

@@ -1,0 +1,201 @@
+//! The squat-to-stand inverse-optimal-control study file: the lower-level study, the
+//! synthetic ground truth and its measurement noise, and the upper level's tables (shared
+//! with the general case).
+
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use upright_ioc::general::LowerStart;
+use upright_ioc::study::{check_simplex_weights, BayesStudy, Upper, UpperLevel};
+use upright_ioc::{GaSettings, PsoSettings};
+
+/// A squat-to-stand IOC study.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SquatIocStudy {
+    /// The lower-level prediction (a muscle-driven study file, relative to this file); its
+    /// `[[goals]]` in order are the weights searched (their weights in that file are
+    /// replaced, their scales kept).
+    pub study: String,
+    /// The synthetic ground truth.
+    pub truth: SquatTruth,
+    /// The lower level.
+    #[serde(default)]
+    pub lower: SquatLower,
+    /// The upper level.
+    pub upper: Upper,
+    /// Bayesian-optimiser settings.
+    #[serde(default)]
+    pub bayes: BayesStudy,
+    /// Particle-swarm settings.
+    #[serde(default)]
+    pub pso: PsoSettings,
+    /// Genetic-algorithm settings.
+    #[serde(default)]
+    pub ga: GaSettings,
+    /// The file this study was read from (set by [`SquatIocStudy::read`]).
+    #[serde(skip)]
+    pub source: PathBuf,
+}
+
+/// How the synthetic measurements are made.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SquatTruth {
+    /// Weights of the lower-level goals that generate the truth (on the simplex).
+    pub weights: Vec<f64>,
+    /// Standard deviation of the white noise added to every joint-angle sample (degrees).
+    #[serde(default = "half")]
+    pub noise_deg: f64,
+    /// Seed of the noise.
+    #[serde(default = "one_u64")]
+    pub noise_seed: u64,
+    /// Trials recorded (each with its own noise), averaged by the processing.
+    #[serde(default = "three")]
+    pub trials: usize,
+    /// Sampling rate of the recording (Hz).
+    #[serde(default = "hundred")]
+    pub rate_hz: f64,
+    /// Standing still before and after the motion in each recording (s).
+    #[serde(default = "rest")]
+    pub rest_s: f64,
+    /// Cut-off of the fourth-order zero-lag Butterworth low-pass (Hz).
+    #[serde(default = "six")]
+    pub cutoff_hz: f64,
+}
+
+fn half() -> f64 {
+    0.5
+}
+fn one_u64() -> u64 {
+    1
+}
+fn three() -> usize {
+    3
+}
+fn hundred() -> f64 {
+    100.0
+}
+fn rest() -> f64 {
+    0.3
+}
+fn six() -> f64 {
+    6.0
+}
+
+/// The lower level.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SquatLower {
+    /// Mesh intervals, overriding the lower-level study's (ground truth and predictions).
+    pub intervals: Option<usize>,
+    /// Where each solve starts: `nearest` (default: primal and dual of the nearest weights
+    /// solved), `data` or `cold` (both: the lower-level study's first guess).
+    #[serde(default)]
+    pub start: LowerStart,
+    /// Iteration limit of each lower-level solve (default 200; a solve that needs more is
+    /// recorded as failed and given the failure loss, rather than holding a core for
+    /// minutes).
+    #[serde(default = "two_hundred")]
+    pub max_iterations: usize,
+    /// Wall-time limit of each lower-level solve (s; default 120).
+    #[serde(default = "two_minutes")]
+    pub max_seconds: f64,
+}
+
+fn two_hundred() -> usize {
+    200
+}
+fn two_minutes() -> f64 {
+    120.0
+}
+
+impl Default for SquatLower {
+    fn default() -> Self {
+        Self {
+            intervals: None,
+            start: LowerStart::default(),
+            max_iterations: two_hundred(),
+            max_seconds: two_minutes(),
+        }
+    }
+}
+
+impl SquatIocStudy {
+    /// Reads and checks `path`; messages name the file and the key.
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read study file {}: {e}", path.display()))?;
+        let mut s: Self = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        s.source = path.to_path_buf();
+        s.validate()
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(s)
+    }
+
+    /// The lower-level study's path.
+    pub fn lower_study_path(&self) -> PathBuf {
+        self.source
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join(&self.study)
+    }
+
+    /// The tables of the upper level.
+    pub fn upper_level(&self) -> UpperLevel<'_> {
+        UpperLevel {
+            upper: &self.upper,
+            bayes: &self.bayes,
+            pso: &self.pso,
+            ga: &self.ga,
+        }
+    }
+
+    /// Checks the values, naming the first key out of range (the number of weights is
+    /// checked against the lower-level study's goals when the case is built).
+    pub fn validate(&self) -> Result<(), String> {
+        let t = &self.truth;
+        if t.weights.len() < 2 {
+            return Err(format!(
+                "truth.weights: {} value(s) given; at least 2 (one per lower-level goal)",
+                t.weights.len()
+            ));
+        }
+        check_simplex_weights(&t.weights, t.weights.len(), "the lower-level study")?;
+        if !(t.noise_deg.is_finite() && t.noise_deg >= 0.0) {
+            return Err(format!(
+                "truth.noise_deg = {}: accepted a finite number >= 0 (degrees)",
+                t.noise_deg
+            ));
+        }
+        if t.trials == 0 {
+            return Err("truth.trials = 0: at least 1".into());
+        }
+        if !(t.rate_hz.is_finite() && t.rate_hz > 0.0) {
+            return Err(format!("truth.rate_hz = {}: accepted a number > 0", t.rate_hz));
+        }
+        if !(t.rest_s.is_finite() && t.rest_s >= 0.0) {
+            return Err(format!("truth.rest_s = {}: accepted a number >= 0 (s)", t.rest_s));
+        }
+        if !(t.cutoff_hz.is_finite() && t.cutoff_hz > 0.0) {
+            return Err(format!(
+                "truth.cutoff_hz = {}: accepted a number > 0 (Hz)",
+                t.cutoff_hz
+            ));
+        }
+        if self.lower.max_iterations == 0 {
+            return Err("lower.max_iterations = 0: at least 1".into());
+        }
+        if !(self.lower.max_seconds.is_finite() && self.lower.max_seconds > 0.0) {
+            return Err(format!(
+                "lower.max_seconds = {}: accepted a number > 0 (s)",
+                self.lower.max_seconds
+            ));
+        }
+        if let Some(n) = self.lower.intervals {
+            if n < 2 {
+                return Err(format!("lower.intervals = {n}: at least 2"));
+            }
+        }
+        self.upper_level().validate()
+    }
+}
