@@ -18,4 +18,22 @@ pub struct Coupler {
     pub function: Function,
     /// `scale_factor` of the constraint.
     pub scale: f64,
+    /// The constraint's index among the Simbody constraints of OpenSim's system (its
+    /// `ConstraintIndex`, which names Moco's multiplier `lambda_cid<index>_p0`): one per
+    /// coordinate (its lock) and one more per coordinate with a prescribed function, in
+    /// joint order, then one per `ConstraintSet` entry in file order (enforced or not).
+    pub constraint_index: usize,
+}
+
+impl Coupler {
+    /// The name Moco gives this constraint's Lagrange multiplier (`lambda_cid4_p0`).
+    pub fn multiplier_name(&self) -> String {
+        format!("lambda_cid{}_p0", self.constraint_index)
+    }
+
+    /// The name Moco gives the velocity-correction slack of this constraint in a
+    /// Hermite-Simpson transcription (Posa et al. 2016; `gamma_cid4_p0`).
+    pub fn velocity_correction_name(&self) -> String {
+        format!("gamma_cid{}_p0", self.constraint_index)
+    }
 }

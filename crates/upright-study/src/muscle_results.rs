@@ -8,7 +8,12 @@
 //! `/forceset/<muscle>/activation`, `/forceset/<muscle>/normalized_tendon_force`
 //! (implicit compliant tendons); controls `/forceset/<muscle>` (excitations) and
 //! `/forceset/<actuator>`; derivatives `/jointset/.../accel` and
-//! `/forceset/<muscle>/implicitderiv_normalized_tendon_force`.
+//! `/forceset/<muscle>/implicitderiv_normalized_tendon_force`; per coupler constraint
+//! (such as the squat model's patella coupler) the multiplier `lambda_cid<i>_p0` Moco
+//! enforces it with (see [`upright_model::dynamics::coupler_multipliers`]) and the
+//! Hermite-Simpson velocity-correction slack `gamma_cid<i>_p0`, zero here: upright's
+//! coupled coordinates follow their independent ones exactly, so their speeds need no
+//! correction.
 
 use crate::muscle_predict::MusclePrepared;
 use crate::output::layout::coordinate_path;
@@ -16,7 +21,8 @@ use crate::output::{Block, MocoTable, RunInfo, Summary};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
-use upright_model::dynamics::expand;
+use upright_model::dynamics::{coupler_multipliers, expand, inverse_dynamics, ForceSet};
+use upright_model::path::partial_moment_arms;
 use upright_ocp::{Solution, Trajectory};
 
 /// Writes the three files of `solution` into `dir` (created) and returns the summary.
@@ -136,10 +142,18 @@ pub fn sto_table(
         )
     }));
     derivatives.extend(dependent.iter().map(|(_, p)| format!("{p}/accel")));
+    let multipliers: Vec<String> = m.couplers.iter().map(|c| c.multiplier_name()).collect();
+    let slacks: Vec<String> = m
+        .couplers
+        .iter()
+        .map(|c| c.velocity_correction_name())
+        .collect();
     let mut table = MocoTable::default();
     table.set_block(Block::States, states);
     table.set_block(Block::Controls, controls);
+    table.set_block(Block::Multipliers, multipliers);
     table.set_block(Block::Derivatives, derivatives);
+    table.set_block(Block::Slacks, slacks);
     table.metadata = metadata.to_vec();
     table.times = traj.times.clone();
     for (x, c) in traj.states.iter().zip(&traj.controls) {
@@ -150,12 +164,40 @@ pub fn sto_table(
         row.extend(dependent.iter().map(|&(d, _)| full.q[d]));
         row.extend(dependent.iter().map(|&(d, _)| full.qd[d]));
         row.extend_from_slice(&c[..nm + na]);
+        if !m.couplers.is_empty() {
+            row.extend(multipliers_at(prepared, x, c, &full.q));
+        }
         row.extend_from_slice(udot);
         row.extend_from_slice(&c[nm + na + n..nm + na + n + nc]);
         row.extend(dependent.iter().map(|&(d, _)| full.qdd[d]));
+        row.extend(m.couplers.iter().map(|_| 0.0));
         table.rows.push(row);
     }
     table
+}
+
+/// Each coupler's multiplier at state `x`, control `c` (full coordinates `q_full`): the
+/// inverse-dynamics force its dependent coordinate needs, minus the muscles' force about
+/// that coordinate alone.
+fn multipliers_at(prepared: &MusclePrepared, x: &[f64], c: &[f64], q_full: &[f64]) -> Vec<f64> {
+    let m = &prepared.model;
+    let (n, nm, na) = (m.ndof(), m.muscles.len(), m.actuators.len());
+    let controls = (na > 0).then(|| &c[nm..nm + na]);
+    let id = inverse_dynamics(
+        m,
+        &x[..n],
+        &x[n..2 * n],
+        &c[nm + na..nm + na + n],
+        controls,
+        ForceSet::default(),
+    );
+    let tendon = prepared.functions.point(x, c).tendon_force;
+    let mut residual = id.full;
+    for cp in &m.couplers {
+        let arms = partial_moment_arms(m, q_full, cp.dependent);
+        residual[cp.dependent] -= arms.iter().zip(&tendon).map(|(r, f)| r * f).sum::<f64>();
+    }
+    coupler_multipliers(m, &residual)
 }
 
 /// `timeseries.csv`: time; every coordinate in degrees (rotations) or metres; per

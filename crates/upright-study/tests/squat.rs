@@ -5,6 +5,8 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use upright_model::path::partial_moment_arms;
 use upright_study::muscle_predict::prepare_muscle;
 use upright_study::muscle_results::write_muscle_results;
 use upright_study::output::{Block, MocoTable, Summary};
@@ -86,6 +88,41 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
         let s = col(&format!("/jointset/{c}/speed"));
         assert!(table.rows[0][s].abs() < 1e-9 && table.rows[last][s].abs() < 1e-9);
     }
+    // The coupler's multiplier, named as Moco names it, with the zero velocity-correction
+    // slack; with it the knee's own equation of the full coordinate set (patella not
+    // eliminated) holds: its inverse-dynamics residual equals -d(q_patella)/d(q_knee) λ.
+    assert_eq!(
+        table.block(Block::Multipliers),
+        &["lambda_cid4_p0".to_string()]
+    );
+    assert_eq!(table.block(Block::Slacks), &["gamma_cid4_p0".to_string()]);
+    let lambda = table.column(Block::Multipliers, "lambda_cid4_p0").unwrap();
+    let gamma = table.column(Block::Slacks, "gamma_cid4_p0").unwrap();
+    let m = &p.model;
+    let cp = &m.couplers[0];
+    let traj = sol.reached();
+    let (n, nm) = (m.ndof(), m.muscles.len());
+    let mut peak_lambda = 0.0_f64;
+    for (i, (x, c)) in traj.states.iter().zip(&traj.controls).enumerate() {
+        let row = &table.rows[i];
+        assert_eq!(row[gamma], 0.0);
+        let l = row[lambda];
+        peak_lambda = peak_lambda.max(l.abs());
+        let udot = &c[nm..nm + n];
+        let id = inverse_dynamics(m, &x[..n], &x[n..2 * n], udot, None, ForceSet::default());
+        let q_full = &id.kinematics.state.q;
+        let tendon = p.functions.point(x, c).tendon_force;
+        let arms = partial_moment_arms(m, q_full, cp.independent);
+        let muscle: f64 = arms.iter().zip(&tendon).map(|(r, f)| r * f).sum();
+        let residual = id.full[cp.independent] - muscle;
+        let slope = cp.function.eval(q_full[cp.independent]).d1 * cp.scale;
+        assert!(
+            (residual + slope * l).abs() < 1e-3 * (1.0 + l.abs()),
+            "row {i}: knee residual {residual} N·m, coupler force {}",
+            -slope * l
+        );
+    }
+    assert!(peak_lambda > 1.0, "the patella coupler carries force");
     for (j, name) in table.block(Block::Controls).iter().enumerate() {
         let start = table.block(Block::States).len();
         for row in &table.rows {

@@ -14,6 +14,7 @@ mod forward;
 mod inverse;
 mod kinematics;
 mod mass_matrix;
+mod multipliers;
 
 pub use applied::{coordinate_forces, ForceSet};
 pub use com::{center_of_mass, CenterOfMass};
@@ -25,3 +26,4 @@ pub use inverse::{
 };
 pub use kinematics::{kinematics, kinematics_full, kinematics_into, BodyKinematics, Kinematics};
 pub use mass_matrix::{mass_matrix, mass_matrix_full};
+pub use multipliers::coupler_multipliers;

@@ -12,8 +12,14 @@ pub(crate) fn is_constraint(tag: &str) -> bool {
     tag == "CoordinateCouplerConstraint"
 }
 
-/// A coupler, or `None` if it is not enforced.
-pub(crate) fn parse_coupler(ctx: &Ctx, look: &Lookup, n: Node) -> Result<Option<Coupler>> {
+/// A coupler, or `None` if it is not enforced. `first_index` is the Simbody constraint
+/// index of the first `ConstraintSet` entry (see [`simbody_constraints_before`]).
+pub(crate) fn parse_coupler(
+    ctx: &Ctx,
+    look: &Lookup,
+    n: Node,
+    first_index: usize,
+) -> Result<Option<Coupler>> {
     if !ctx.bool_or(n, "isEnforced", true)? {
         return Ok(None);
     }
@@ -49,5 +55,24 @@ pub(crate) fn parse_coupler(ctx: &Ctx, look: &Lookup, n: Node) -> Result<Option<
         dependent,
         function: parse_function(ctx, f)?,
         scale: ctx.f64_or(n, "scale_factor", 1.0)?,
+        constraint_index: first_index
+            + std::iter::successors(n.prev_sibling_element(), |s| s.prev_sibling_element()).count(),
     }))
+}
+
+/// How many Simbody constraints OpenSim creates for the joints' coordinates, before the
+/// `ConstraintSet`'s: one per coordinate (its lock, disabled unless locked) and one more
+/// per coordinate with a prescribed function (checked against OpenSim 4.6: the squat
+/// model's coupler is `cid4` with its 4 coordinates, `cid5` once one has a
+/// `prescribed_function`).
+pub(crate) fn simbody_constraints_before(joints: &[Node]) -> usize {
+    joints
+        .iter()
+        .flat_map(|j| j.descendants().filter(|d| d.has_tag_name("Coordinate")))
+        .map(|c| {
+            let prescribed = child(c, "prescribed_function")
+                .is_some_and(|p| p.children().any(|f| f.is_element()));
+            1 + usize::from(prescribed)
+        })
+        .sum()
 }

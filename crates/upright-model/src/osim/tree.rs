@@ -1,7 +1,7 @@
 //! Assembling the parsed parts into a model: the body tree, coordinates and forces.
 
 use super::bodies::{parse_body, parse_wraps};
-use super::constraints::parse_coupler;
+use super::constraints::{parse_coupler, simbody_constraints_before};
 use super::contact::{parse_geometry, Geometry};
 use super::forces::{parse_force, ParsedForce};
 use super::frames::FrameTable;
@@ -290,8 +290,9 @@ pub(crate) fn build<'a, 'input>(
             .collect(),
     };
     let mut couplers = Vec::new();
+    let first_constraint = simbody_constraints_before(&parts.joints);
     for &c in &parts.constraints {
-        if let Some(cp) = parse_coupler(ctx, &look, c)? {
+        if let Some(cp) = parse_coupler(ctx, &look, c, first_constraint)? {
             if couplers.iter().any(|o: &crate::coupler::Coupler| {
                 o.dependent == cp.dependent
                     || o.dependent == cp.independent

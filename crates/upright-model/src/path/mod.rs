@@ -64,7 +64,9 @@ mod values;
 
 pub use evaluate::path_length;
 pub use quadrant::Quadrant;
-pub use values::{lengthening_speeds, moment_arms, muscle_lengths, PathValues};
+pub use values::{
+    lengthening_speeds, moment_arms, muscle_lengths, partial_moment_arms, PathValues,
+};
 
 use crate::function::Function;
 use crate::math::{Transform, Vec3};

@@ -8,7 +8,7 @@
 //! `computeMomentArm` gives them.
 
 use super::path_length;
-use crate::dynamics::kinematics;
+use crate::dynamics::{kinematics, kinematics_full, FullState};
 use crate::model::Model;
 use num_dual::Dual;
 use upright_scalar::Scalar;
@@ -57,6 +57,37 @@ pub fn moment_arms<S: Scalar>(model: &Model, q: &[S]) -> Vec<Vec<S>> {
         }
     }
     out
+}
+
+/// Moment arms (m, or dimensionless about a translational coordinate) of every muscle
+/// about one coordinate of the full set (`coordinate` indexes [`Model::coordinates`]),
+/// with every other coordinate held, couplers broken: `-∂L/∂q_full[coordinate]` at the
+/// values `q_full` of every coordinate. About a coupled coordinate this is the part of
+/// the force a coupler constraint has to carry; about an independent one it differs
+/// from [`moment_arms`], which follows the coupled coordinates.
+///
+/// # Panics
+/// If `q_full` is shorter than [`Model::coordinates`] (a caller contract).
+pub fn partial_moment_arms(model: &Model, q_full: &[f64], coordinate: usize) -> Vec<f64> {
+    let q: Vec<Dual<f64>> = q_full
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| Dual::new(v, if i == coordinate { 1.0 } else { 0.0 }))
+        .collect();
+    let zeros = vec![Dual::new(0.0, 0.0); q.len()];
+    let kin = kinematics_full(
+        model,
+        FullState {
+            q,
+            qd: zeros.clone(),
+            qdd: zeros,
+        },
+    );
+    model
+        .muscles
+        .iter()
+        .map(|m| -path_length(model, &m.path, &kin).eps)
+        .collect()
 }
 
 /// Every muscle's path length, lengthening speed and moment arms at one state, in any
