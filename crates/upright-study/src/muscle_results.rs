@@ -1,7 +1,7 @@
 //! The result folder of one muscle-driven prediction: `solution.sto` (MocoTrajectory
 //! layout, states and controls named as Moco names them), `timeseries.csv` (angles,
 //! per-muscle activation, tendon force and moment about each coordinate, total joint
-//! moments) and `summary.json`.
+//! moments) and `summary.json` (with each muscle's activation dynamics and tendon model).
 //!
 //! Columns of `solution.sto`: states `/jointset/<joint>/<coordinate>/value` and `/speed`
 //! (independent coordinates, then coupled ones computed from them),
@@ -17,7 +17,7 @@
 
 use crate::muscle_predict::MusclePrepared;
 use crate::output::layout::coordinate_path;
-use crate::output::{Block, MocoTable, RunInfo, Summary};
+use crate::output::{Block, MocoTable, MuscleSettings, RunInfo, Summary};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -74,6 +74,10 @@ pub fn write_muscle_results(
             })
             .collect(),
         run: None,
+        muscles: Some(MuscleSettings::new(
+            m.muscles.iter().map(|mu| mu.name.as_str()),
+            prepared.functions.muscles(),
+        )),
     };
     let model_file = prepared.study.model_path();
     let model_file = std::fs::canonicalize(&model_file).unwrap_or(model_file);

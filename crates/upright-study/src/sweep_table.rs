@@ -231,6 +231,7 @@ mod tests {
                 parameters: BTreeMap::new(),
                 worst_violations: vec![],
                 run: None,
+                muscles: None,
             },
         }
     }

@@ -58,6 +58,19 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
     assert!(back.converged);
     assert!(back.objective > 0.0 && back.objective.is_finite());
     assert!(back.goals.contains_key("control_effort"));
+    // The activation dynamics and tendons used: the model's Millard time constants as
+    // OpenSim's replaceMuscles carries them over (0.01 and 0.04 s, as the fixture from
+    // OpenSim records), opensim-core's default smoothing, the study's rigid tendons.
+    let muscles = back
+        .muscles
+        .as_ref()
+        .expect("muscle settings in summary.json");
+    assert_eq!(muscles.activation_time_constant_s, Some(0.01));
+    assert_eq!(muscles.deactivation_time_constant_s, Some(0.04));
+    assert_eq!(muscles.activation_dynamics_smoothing, Some(0.1));
+    assert_eq!(muscles.tendon.as_deref(), Some("rigid"));
+    assert_eq!(muscles.per_muscle.len(), 9);
+    assert_eq!(muscles.per_muscle["soleus_r"].tendon, "rigid");
     assert_eq!(back.nlp.variables, p.transcription.num_variables());
 
     // solution.sto: Moco's names, ends at rest at the task's postures.

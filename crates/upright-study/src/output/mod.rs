@@ -7,11 +7,13 @@
 //! - [`series`]: coordinates, joint moments ([`moments`]), reaction forces and the
 //!   centre of mass per time.
 //! - [`side`]: sides of the body and their feet; [`peaks`]: peaks and seat-off.
-//! - [`summary`]: the contents of `summary.json`.
+//! - [`summary`]: the contents of `summary.json`; [`muscle_settings`]: its muscle
+//!   settings (activation dynamics and tendon per muscle).
 
 pub mod error;
 pub mod layout;
 pub mod moments;
+pub mod muscle_settings;
 mod nullable;
 mod number;
 pub mod peaks;
@@ -24,6 +26,7 @@ pub mod summary;
 pub use error::{OutputError, Result};
 pub use layout::{read_sto, write_sto, MocoLayout};
 pub use moments::joint_moments;
+pub use muscle_settings::{MuscleSetting, MuscleSettings};
 pub use peaks::{motion_figures, seat_off_time, side_peaks, MotionFigures, SidePeaks};
 pub use series::{body_weight, TimeSeries};
 pub use side::{ContactGroups, Side};

@@ -2,6 +2,7 @@
 //! objective breakdown, timings, peaks).
 
 use super::error::{io, OutputError, Result};
+use super::muscle_settings::MuscleSettings;
 use super::peaks::{MotionFigures, SidePeaks};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -68,6 +69,10 @@ pub struct Summary {
     /// summaries written before it existed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run: Option<RunInfo>,
+    /// Muscle-driven predictions: each muscle's activation dynamics (time constants and
+    /// smoothing b) and tendon model as used (absent for torque-driven ones).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub muscles: Option<MuscleSettings>,
 }
 
 /// How a result was made: what `upright report` shows besides the figures, and where it
@@ -142,6 +147,7 @@ impl Summary {
                 })
                 .collect(),
             run: None,
+            muscles: None,
         }
     }
 
@@ -216,6 +222,7 @@ mod tests {
                 time: Some(0.3),
                 amount: 1e-7,
             }],
+            muscles: None,
             run: Some(RunInfo {
                 study_file: "studies/s.toml".into(),
                 model_file: "/m/model.osim".into(),
