@@ -12,6 +12,7 @@ mod predict;
 mod print;
 mod process;
 mod report;
+mod static_posture;
 mod sweep;
 mod validate;
 
@@ -43,6 +44,9 @@ enum Command {
     Ioc(ioc::IocArgs),
     /// Predict a motion from a study file: solution.sto, timeseries.csv, summary.json.
     Predict(predict::PredictArgs),
+    /// Muscle activations holding a muscle-driven study's start or end posture with the
+    /// least sum of squares: static.json.
+    Static(static_posture::StaticArgs),
     /// Run every member of a study's parameter list (a sweep), resumable.
     Sweep(sweep::SweepArgs),
     /// One self-contained HTML report of result folders: animation, plots, tables.
@@ -64,6 +68,7 @@ fn main() -> ExitCode {
         Command::Ioc(a) => ioc::run(&a),
         Command::Process(a) => process::run(&a),
         Command::Predict(a) => predict::run(&a),
+        Command::Static(a) => static_posture::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::Report(a) => report::run(&a),
         Command::Validate(a) => validate::run(&a),

@@ -16,6 +16,7 @@ pub mod process;
 pub mod report;
 pub mod results;
 pub mod static_posture;
+pub mod static_results;
 pub mod study;
 pub mod sweep_run;
 pub mod sweep_table;

@@ -39,6 +39,11 @@ pub struct PostureSolution {
     pub activations: Vec<f64>,
     /// Normalised tendon force per muscle (tendon force over max isometric force).
     pub normalized_tendon_forces: Vec<f64>,
+    /// Tendon force per muscle (N).
+    pub tendon_forces: Vec<f64>,
+    /// Per generalised coordinate, what inverse dynamics needs at rest minus what the
+    /// muscles give (N·m or N); zero when the posture is held.
+    pub residuals: Vec<f64>,
     /// `Σ a²`.
     pub objective: f64,
 }
@@ -151,8 +156,22 @@ impl StaticPosture {
         let sol = t.solve(&guess, settings).map_err(|e| e.to_string())?;
         let x = sol.reached().states[0].clone();
         let zeros = vec![0.0; self.q.len()];
-        let lengths = self.paths.paths(&self.model, &self.q, &zeros).lengths;
-        let (forces, _) = self.forces(&x, &lengths);
+        let paths = self.paths.paths(&self.model, &self.q, &zeros);
+        let (forces, _) = self.forces(&x, &paths.lengths);
+        let tau = self
+            .dynamics
+            .generalized_forces(&self.model, &self.q, &zeros, &zeros);
+        let residuals = tau
+            .iter()
+            .enumerate()
+            .map(|(d, t)| {
+                t - forces
+                    .iter()
+                    .enumerate()
+                    .map(|(k, f)| paths.moment_arms[k][d] * f)
+                    .sum::<f64>()
+            })
+            .collect();
         Ok(PostureSolution {
             status: sol.status.to_string(),
             converged: sol.converged(),
@@ -162,6 +181,8 @@ impl StaticPosture {
                 .zip(&self.muscles)
                 .map(|(f, p)| f / p.max_isometric_force)
                 .collect(),
+            tendon_forces: forces,
+            residuals,
             objective: x[..nm].iter().map(|a| a * a).sum(),
         })
     }
