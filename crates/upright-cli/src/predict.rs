@@ -159,7 +159,35 @@ fn run_muscle(
     for (k, v) in &summary.goals {
         println!("  {k:<24} {v:.6}");
     }
+    if let Some(m) = &summary.muscles {
+        println!("{}", muscle_settings_line(m));
+    }
     Ok(finish(&solution, out))
+}
+
+/// The activation dynamics and tendons used, in one line (values all muscles share, or
+/// a pointer to `summary.json` where they differ).
+fn muscle_settings_line(m: &upright_study::output::MuscleSettings) -> String {
+    let value = |v: Option<f64>, unit: &str| match v {
+        Some(v) => format!("{v}{unit}"),
+        None => "per muscle".to_string(),
+    };
+    format!(
+        "muscles: activation time constant {}, deactivation {}, smoothing b {}; tendons {}{}",
+        value(m.activation_time_constant_s, " s"),
+        value(m.deactivation_time_constant_s, " s"),
+        value(m.activation_dynamics_smoothing, ""),
+        m.tendon.as_deref().unwrap_or("per muscle"),
+        if m.activation_time_constant_s.is_none()
+            || m.deactivation_time_constant_s.is_none()
+            || m.activation_dynamics_smoothing.is_none()
+            || m.tendon.is_none()
+        {
+            " (see summary.json, muscles.per_muscle)"
+        } else {
+            ""
+        }
+    )
 }
 
 /// Runs `upright predict`.

@@ -286,6 +286,12 @@ fn predict_runs_the_muscle_driven_squat_study() {
         stdout.contains("optimal after") && stdout.contains("control_effort"),
         "{stdout}"
     );
+    assert!(
+        stdout.contains(
+            "muscles: activation time constant 0.01 s, deactivation 0.04 s, smoothing b 0.1; tendons rigid"
+        ),
+        "{stdout}"
+    );
     let s = json(&out.join("summary.json"));
     for key in [
         "status",
@@ -295,13 +301,17 @@ fn predict_runs_the_muscle_driven_squat_study() {
         "goals",
         "solve_seconds",
         "nlp",
+        "muscles",
     ] {
         assert!(s.get(key).is_some(), "summary.json lacks {key}");
     }
+    assert_eq!(s["muscles"]["activation_dynamics_smoothing"], 0.1);
+    assert_eq!(s["muscles"]["per_muscle"]["vas_int_r"]["tendon"], "rigid");
     let sto = std::fs::read_to_string(out.join("solution.sto")).unwrap();
     assert!(
         sto.contains("/forceset/soleus_r/activation") && sto.contains("\t/forceset/soleus_r\t")
     );
+    assert!(sto.contains("num_multipliers=1") && sto.contains("\tlambda_cid4_p0\t"));
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     assert!(csv.lines().next().unwrap().contains("vas_int_r_activation"));
     let _ = std::fs::remove_dir_all(&out);
