@@ -32,6 +32,8 @@ def main():
     parser.add_argument("study")
     parser.add_argument("out")
     parser.add_argument("--intervals", type=int, default=25)
+    parser.add_argument("--max-iterations", type=int, default=3000,
+                        help="IPOPT's iteration limit (the solution reached is written)")
     args = parser.parse_args()
     with open(args.study, "rb") as f:
         study_file = tomllib.load(f)
@@ -59,6 +61,7 @@ def main():
     solver.set_optim_convergence_tolerance(1e-4)
     solver.set_optim_constraint_tolerance(1e-4)
     solver.set_multibody_dynamics_mode("implicit")
+    solver.set_optim_max_iterations(args.max_iterations)
     solution = study.solve()
     solution.unseal()
     solution.write(args.out)
