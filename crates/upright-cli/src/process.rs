@@ -47,6 +47,7 @@ pub fn run(args: &ProcessArgs) -> Result<ExitCode, CliError> {
         threshold_deg_per_s: args.threshold,
         points: args.points,
         degrees: args.radians.then_some(false),
+        cut: None,
     };
     let (trials, summary) = process_trials(&tables, &settings)?;
     std::fs::create_dir_all(&args.out)

@@ -167,3 +167,93 @@ fn a_misspelt_key_names_the_key_and_the_file() {
     assert!(e.contains("truth.weights") && e.contains("bad.toml"), "{e}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A squat-to-stand IOC study on a coarse mesh and a tiny budget, next to the repository's
+/// eq.-5.6 study.
+fn squat_study(dir: &Path) -> PathBuf {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let lower = repo.join("studies/squat_to_stand_eq56.toml");
+    let text = std::fs::read_to_string(repo.join("studies/ioc_squat.toml"))
+        .unwrap()
+        .replace(
+            "study = \"squat_to_stand_eq56.toml\"",
+            &format!("study = \"{}\"", lower.display()),
+        )
+        .replace("intervals = 15 ", "intervals = 6 ")
+        .replace("trials = 3 ", "trials = 1 ")
+        .replace("initial_points = 10", "initial_points = 3");
+    let f = dir.join("ioc_squat_small.toml");
+    std::fs::write(&f, text).unwrap();
+    f
+}
+
+#[test]
+fn squat_to_stand_case_reports_weights_and_joint_rmse_and_restarts() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    if !repo
+        .join("../shared/models/squatToStand_3dof9musc.osim")
+        .exists()
+    {
+        eprintln!("shared squat model not found; skipped");
+        return;
+    }
+    let out = temp("squat");
+    let file = squat_study(&out);
+    let o = out.join("run").to_string_lossy().into_owned();
+    let f = file.to_string_lossy().into_owned();
+    let args = [
+        "ioc", &f, "--out", &o, "--seed", "1", "--budget", "4", "--quiet",
+    ];
+    let r = upright(&args);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let run = out.join("run");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["evaluations"], 4);
+    let w: Vec<f64> = s["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(w.len(), 5, "one weight per eq. 5.6 goal");
+    assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+    assert!(s["weight_error"].as_f64().unwrap() > 0.0);
+    for j in ["ankle_angle_r", "knee_angle_r", "hip_flexion_r"] {
+        let v = s[format!("rmse_{j}_deg")].as_f64().unwrap();
+        assert!(v.is_finite() && v >= 0.0, "{j}: {v}");
+        assert!(s[format!("rmse_truth_{j}_deg")].as_f64().is_some());
+    }
+    assert_eq!(lines(&run.join("history.csv")), 5);
+    let again = upright(&args);
+    assert!(again.status.success());
+    assert_eq!(lines(&run.join("history.csv")), 5, "no solve repeated");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn squat_truth_weights_must_match_the_lower_level_goals() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    if !repo
+        .join("../shared/models/squatToStand_3dof9musc.osim")
+        .exists()
+    {
+        return;
+    }
+    let out = temp("squat-bad");
+    let file = squat_study(&out);
+    let text = std::fs::read_to_string(&file).unwrap().replace(
+        "weights = [0.1, 0.3, 0.2, 0.25, 0.15]",
+        "weights = [0.25, 0.25, 0.25, 0.25]",
+    );
+    std::fs::write(&file, text).unwrap();
+    let o = out.join("run").to_string_lossy().into_owned();
+    let r = upright(&["ioc", &file.to_string_lossy(), "--out", &o, "--quiet"]);
+    assert!(!r.status.success());
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        e.contains("truth.weights") && e.contains("5 goals") && e.contains("ioc_squat_small.toml"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,7 +1,6 @@
 //! Joint angles between a solution and the upper level: sampling a Hermite-Simpson
 //! solution at any time, the synthetic recorded trials, and the motion in normalised time.
 
-use crate::analysis::window::{MotionWindow, ONSET_SPEED_DEG_PER_S};
 use crate::process::{process_trials, ProcessSettings, Table};
 use upright_ioc::rng::Rng;
 
@@ -40,27 +39,14 @@ pub fn sample(times: &[f64], q: &[Vec<f64>], u: &[Vec<f64>], t: f64) -> (Vec<f64
     (value, speed)
 }
 
-/// The motion in normalised time: every coordinate at `points` instants from onset
-/// (0 %) to end (100 %), where the fastest joint's speed first rises above and last falls
-/// below 2°/s, found on a 1 ms grid; `[coordinate][point]`.
+/// The motion in normalised time: every coordinate at `points` instants from the first
+/// row (0 %) to the last (100 %); `[coordinate][point]`. A prediction starts and ends at
+/// rest, so its whole span is the motion.
 pub fn normalised(times: &[f64], q: &[Vec<f64>], u: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
     let (t0, t1) = (times[0], times[times.len() - 1]);
-    let steps = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;
-    let fine: Vec<f64> = (0..=steps)
-        .map(|i| t0 + (t1 - t0) * i as f64 / steps as f64)
-        .collect();
-    let nq = q[0].len();
-    let mut speeds = vec![Vec::with_capacity(fine.len()); nq];
-    for &t in &fine {
-        let (_, v) = sample(times, q, u, t);
-        for (s, x) in speeds.iter_mut().zip(v) {
-            s.push(x);
-        }
-    }
-    let w = MotionWindow::from_speeds(&fine, &speeds, ONSET_SPEED_DEG_PER_S.to_radians());
-    let mut out = vec![Vec::with_capacity(points); nq];
+    let mut out = vec![Vec::with_capacity(points); q[0].len()];
     for p in 0..points {
-        let t = w.seconds(100.0 * p as f64 / (points - 1) as f64);
+        let t = t0 + (t1 - t0) * p as f64 / (points - 1) as f64;
         let (v, _) = sample(times, q, u, t);
         for (o, x) in out.iter_mut().zip(v) {
             o.push(x);
@@ -98,7 +84,9 @@ pub struct Measured {
 }
 
 /// The trials of a solution (`times`, coordinates `q`, speeds `u`, coordinate `names`)
-/// recorded as `r` says, processed by the seed's pipeline and averaged.
+/// recorded as `r` says (still before and after, white noise), processed by the seed's
+/// pipeline (splines, zero-lag Butterworth, cut at the known onset and end, normalised
+/// time) and averaged.
 pub fn record(
     names: &[String],
     times: &[f64],
@@ -134,10 +122,14 @@ pub fn record(
             },
         ));
     }
+    // The trials are cut where the motion is known to start and end: with measurement
+    // noise the 2°/s speed rule fires during the still periods (at 0.05° of noise it
+    // already misplaced the window enough for 4-6° of RMSE; see BENCHMARKS.md).
     let settings = ProcessSettings {
         cutoff_hz: r.cutoff_hz,
         points: r.points,
         degrees: Some(true),
+        cut: Some((r.rest_s, r.rest_s + (t1 - t0))),
         ..ProcessSettings::default()
     };
     let (_, summary) = process_trials(&tables, &settings)?;
@@ -175,7 +167,10 @@ mod tests {
         let u: Vec<Vec<f64>> = times.iter().map(|&t| vec![df(t)]).collect();
         for t in [0.05, 0.31, 0.5, 0.99] {
             let (v, s) = sample(&times, &q, &u, t);
-            assert!((v[0] - f(t)).abs() < 1e-12 && (s[0] - df(t)).abs() < 1e-12, "{t}");
+            assert!(
+                (v[0] - f(t)).abs() < 1e-12 && (s[0] - df(t)).abs() < 1e-12,
+                "{t}"
+            );
         }
     }
 

@@ -3,8 +3,8 @@
 //!
 //! The loss (the seed's eq. 5.8 as implemented here, in the form of its eq. 5.3): the
 //! mean over the joint angles of the root-mean-square difference between prediction and
-//! measurement over normalised time (101 points, onset to end by the 2°/s rule applied
-//! to each), each divided by the measured angle's range.
+//! measurement over normalised time (101 points from the motion's start to its end),
+//! each divided by the measured angle's range.
 
 use super::data::{normalised, record, rms_per_coordinate, Measured, Recording};
 use super::study::SquatIocStudy;
@@ -120,7 +120,8 @@ impl SquatCase {
             cutoff_hz: t.cutoff_hz,
             points: POINTS,
         };
-        case.measured = record(&names, &tr.times, &q, &u, &r).map_err(|e| format!("{file}: {e}"))?;
+        case.measured =
+            record(&names, &tr.times, &q, &u, &r).map_err(|e| format!("{file}: {e}"))?;
         case.clean = normalised(&tr.times, &q, &u, POINTS);
         case.range = case
             .measured
@@ -129,7 +130,9 @@ impl SquatCase {
             .map(|c| {
                 let (lo, hi) = c
                     .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                        (a.min(v), b.max(v))
+                    });
                 (hi - lo).max(1e-9)
             })
             .collect();
@@ -213,13 +216,21 @@ impl LowerLevel for SquatCase {
         self.start == LowerStart::Nearest
     }
 
+    /// From the nearest solution when there is one; a warm start that fails is tried
+    /// again from the study's first guess (the iterations of both are counted).
     fn solve(&self, weights: &[f64], warm: Option<&NlpStart>) -> LowerOutcome<NlpStart> {
         let warm = warm.filter(|_| self.start == LowerStart::Nearest);
-        match self.predict(weights, warm) {
+        let mut spent = 0;
+        let mut result = self.predict(weights, warm);
+        if warm.is_some() && !result.as_ref().is_ok_and(|s| s.converged()) {
+            spent = result.as_ref().map_or(0, |s| s.iterations);
+            result = self.predict(weights, None);
+        }
+        match result {
             Ok(s) => LowerOutcome {
                 loss: s.trajectory().map(|tr| self.loss(tr)),
                 status: s.status.name().to_string(),
-                iterations: s.iterations,
+                iterations: spent + s.iterations,
                 warm: s.converged().then(|| s.warm_start().clone()),
             },
             Err(e) => LowerOutcome {

@@ -5,9 +5,11 @@
 //! the lower-level study is solved with known weights, its joint angles are sampled like a
 //! motion capture (rest before and after, a fixed rate), white noise is added per trial,
 //! and the trials go through the seed's processing pipeline ([`crate::process`]:
-//! Butterworth low-pass, splines, onset and end at 2°/s, normalised time, mean over
-//! trials). The upper level then searches the weight simplex for the weights whose
-//! prediction, cut and normalised by the same onset rule, is nearest to that mean.
+//! Butterworth low-pass, splines, normalised time, mean over trials). They are cut at the
+//! known start and end of the motion rather than by the seed's 2°/s speed rule, which
+//! fires on the noise during the still periods. The upper level then searches the
+//! weight simplex for the weights whose prediction, in normalised time over its whole
+//! span (it starts and ends at rest), is nearest to that mean.
 //!
 //! - [`study`]: the study file (`studies/ioc_squat.toml`).
 //! - [`data`]: sampling a solution, the synthetic trials, normalised time.

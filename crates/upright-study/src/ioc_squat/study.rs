@@ -171,10 +171,16 @@ impl SquatIocStudy {
             return Err("truth.trials = 0: at least 1".into());
         }
         if !(t.rate_hz.is_finite() && t.rate_hz > 0.0) {
-            return Err(format!("truth.rate_hz = {}: accepted a number > 0", t.rate_hz));
+            return Err(format!(
+                "truth.rate_hz = {}: accepted a number > 0",
+                t.rate_hz
+            ));
         }
         if !(t.rest_s.is_finite() && t.rest_s >= 0.0) {
-            return Err(format!("truth.rest_s = {}: accepted a number >= 0 (s)", t.rest_s));
+            return Err(format!(
+                "truth.rest_s = {}: accepted a number >= 0 (s)",
+                t.rest_s
+            ));
         }
         if !(t.cutoff_hz.is_finite() && t.cutoff_hz > 0.0) {
             return Err(format!(

@@ -19,6 +19,9 @@ pub struct ProcessSettings {
     /// Whether the angles are in degrees. `None`: from the `.sto`/`.mot` header
     /// (`inDegrees`), degrees for CSV.
     pub degrees: Option<bool>,
+    /// Motion onset and end (s, in the file's time) when they are known (from events, or
+    /// for synthetic trials): the speed threshold is then not used.
+    pub cut: Option<(f64, f64)>,
 }
 
 impl Default for ProcessSettings {
@@ -28,6 +31,7 @@ impl Default for ProcessSettings {
             threshold_deg_per_s: 2.0,
             points: 101,
             degrees: None,
+            cut: None,
         }
     }
 }
@@ -131,13 +135,25 @@ pub fn process_trial(
         .iter()
         .map(|sp| grid.iter().map(|&x| sp.eval(x).1 * to_deg).collect())
         .collect();
-    let (i0, i1) = onset_and_end(&speeds_deg, s.threshold_deg_per_s).ok_or_else(|| {
-        format!(
-            "{label}: no joint speed exceeds {} deg/s: no motion found",
-            s.threshold_deg_per_s
-        )
-    })?;
-    let (onset, end) = (grid[i0], grid[i1]);
+    let (onset, end) = match s.cut {
+        Some((a, b)) if a < grid[0] || b > grid[n - 1] => {
+            return Err(format!(
+                "{label}: motion cut at {a} s to {b} s lies outside the trial's {} s to {} s",
+                grid[0],
+                grid[n - 1]
+            ))
+        }
+        Some(c) => c,
+        None => {
+            let (i0, i1) = onset_and_end(&speeds_deg, s.threshold_deg_per_s).ok_or_else(|| {
+                format!(
+                    "{label}: no joint speed exceeds {} deg/s: no motion found",
+                    s.threshold_deg_per_s
+                )
+            })?;
+            (grid[i0], grid[i1])
+        }
+    };
     if end <= onset {
         return Err(format!(
             "{label}: motion from {onset} s to {end} s is too short to normalise"
