@@ -118,6 +118,23 @@ pub struct TranscriptionSettings {
     /// does not depend on the point (no branches that switch terms on and off).
     #[serde(default)]
     pub sparse_local_patterns: bool,
+    /// How each point's Hessian of the Lagrangian is computed (both exact).
+    #[serde(default)]
+    pub second_derivatives: SecondDerivatives,
+}
+
+/// How the per-point Hessians of the Lagrangian are computed. Both are exact (to
+/// rounding); they differ in cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SecondDerivatives {
+    /// Forward-mode second-order dual numbers (`HyperDualSVec64`), one pass per block of
+    /// the Hessian that can be nonzero.
+    #[default]
+    Duals,
+    /// One recording of the point's Lagrangian on a tape, then forward-over-reverse
+    /// sweeps in the directions of a vertex cover of the Hessian's pattern.
+    Tape,
 }
 
 /// Whether grid points are evaluated in parallel.
@@ -152,6 +169,7 @@ impl TranscriptionSettings {
             path_constraints_at_midpoints: false,
             parallel: Parallelism::Auto,
             sparse_local_patterns: false,
+            second_derivatives: SecondDerivatives::default(),
         }
     }
 }

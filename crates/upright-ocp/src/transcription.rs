@@ -10,10 +10,11 @@ use crate::ocp::Ocp;
 use crate::pieces::{Dims, EndFn, EndLagrangian, Parts, PointFn, PointLagrangian};
 use crate::problem::MidpointRule;
 use crate::settings::{
-    MidpointControls, Parallelism, Scheme, TranscriptionSettings, PARALLEL_CHUNK,
-    PARALLEL_MIN_SECONDS,
+    MidpointControls, Parallelism, Scheme, SecondDerivatives, TranscriptionSettings,
+    PARALLEL_CHUNK, PARALLEL_MIN_SECONDS,
 };
 use crate::sparsity::{Pattern, PatternBuilder, Sink, ValueWriter};
+use crate::tape;
 use crate::trajectory::Trajectory;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -97,6 +98,10 @@ pub struct Transcription<F> {
     /// Block plans of the point Hessian, one per output group (dynamics, path
     /// constraints, integrands), made at the first Hessian evaluation.
     plans: OnceLock<[HessianPlan; 3]>,
+    /// With [`SecondDerivatives::Tape`]: the local variables whose Hessian columns the
+    /// tape sweeps compute (a vertex cover of the point Hessian's pattern), found at the
+    /// first Hessian evaluation.
+    tape_directions: OnceLock<Vec<usize>>,
     /// Which local variables each state's dynamics depends on (`nx × nz_point`,
     /// row-major): the defect rows' Jacobian pattern, found at set-up.
     dynamics_pattern: Vec<bool>,
@@ -185,6 +190,7 @@ impl<F: OcpFunctions> Transcription<F> {
             setup_seconds: 0.0,
             parallel_now: AtomicBool::new(false),
             plans: OnceLock::new(),
+            tape_directions: OnceLock::new(),
             dynamics_pattern: Vec::new(),
             local_patterns: None,
         };
@@ -436,6 +442,12 @@ impl<F: OcpFunctions> Transcription<F> {
             .map(|p| [p[0].evaluations(), p[1].evaluations(), p[2].evaluations()])
     }
 
+    /// Directions of the tape sweeps per point (with [`SecondDerivatives::Tape`]), once
+    /// the first Hessian has been evaluated.
+    pub fn hessian_tape_directions(&self) -> Option<usize> {
+        self.tape_directions.get().map(Vec::len)
+    }
+
     /// The output range of group `g` (0 dynamics, 1 path constraints, 2 integrands).
     fn group_range(&self, g: usize) -> std::ops::Range<usize> {
         let d = self.dims;
@@ -446,11 +458,10 @@ impl<F: OcpFunctions> Transcription<F> {
         }
     }
 
-    /// Block plans of the point Hessian per output group, from the union of dense
-    /// Hessians (every output of the group weighted 1) at the first, middle and last
-    /// points of `x` and at perturbed copies of them.
-    fn make_plans(&self, x: &[f64]) -> [HessianPlan; 3] {
-        let (nz, no) = (self.dims.nz_point(), self.dims.no_point());
+    /// Probe points for the structure of the point Hessians: the first, middle and last
+    /// points of `x` and perturbed copies of them.
+    fn probes(&self, x: &[f64]) -> Vec<(usize, Vec<f64>)> {
+        let nz = self.dims.nz_point();
         let npts = self.grid.len();
         let mut probes = Vec::new();
         for k in [0, npts / 2, npts.saturating_sub(1)] {
@@ -470,27 +481,67 @@ impl<F: OcpFunctions> Transcription<F> {
             probes.push((k, z));
             probes.push((k, moved));
         }
+        probes
+    }
+
+    /// The union over the probe points of `x` of the patterns of output group `g`'s
+    /// point Hessian (every output of the group weighted 1), each Hessian computed by
+    /// `hessian(lagrangian, z, h)`.
+    fn group_pattern(
+        &self,
+        probes: &[(usize, Vec<f64>)],
+        g: usize,
+        hessian: impl Fn(&PointLagrangian<'_, '_, F>, &[f64], &mut [f64]),
+    ) -> Vec<bool> {
+        let (nz, no) = (self.dims.nz_point(), self.dims.no_point());
+        let mut w = vec![0.0; no];
+        for i in self.group_range(g) {
+            w[i] = 1.0;
+        }
+        let mut pattern = vec![false; nz * nz];
+        let mut h = vec![0.0; nz * nz];
+        for (k, z) in probes {
+            let mut point = self.point_fn(*k);
+            point.parts = Parts::only(g);
+            let lag = PointLagrangian {
+                point,
+                alpha: &w,
+                beta: &w,
+            };
+            h.iter_mut().for_each(|v| *v = 0.0);
+            hessian(&lag, z, &mut h);
+            mark_pattern(&h, &mut pattern);
+        }
+        pattern
+    }
+
+    /// Block plans of the point Hessian per output group, from the union of dense
+    /// Hessians at the probe points of `x`.
+    fn make_plans(&self, x: &[f64]) -> [HessianPlan; 3] {
+        let nz = self.dims.nz_point();
+        let probes = self.probes(x);
         std::array::from_fn(|g| {
-            let mut w = vec![0.0; no];
-            for i in self.group_range(g) {
-                w[i] = 1.0;
-            }
-            let mut pattern = vec![false; nz * nz];
-            let mut h = vec![0.0; nz * nz];
-            for (k, z) in &probes {
-                let mut point = self.point_fn(*k);
-                point.parts = Parts::only(g);
-                let lag = PointLagrangian {
-                    point,
-                    alpha: &w,
-                    beta: &w,
-                };
-                h.iter_mut().for_each(|v| *v = 0.0);
-                hessian(&lag, z, &mut h);
-                mark_pattern(&h, &mut pattern);
-            }
+            let pattern = self.group_pattern(&probes, g, |lag, z, h| {
+                hessian(lag, z, h);
+            });
             HessianPlan::from_pattern(nz, &pattern)
         })
+    }
+
+    /// The tape sweeps' directions: a vertex cover of the union of every output group's
+    /// point-Hessian pattern at the probe points of `x` (each found with every direction).
+    fn make_tape_directions(&self, x: &[f64]) -> Vec<usize> {
+        let nz = self.dims.nz_point();
+        let probes = self.probes(x);
+        let all: Vec<usize> = (0..nz).collect();
+        let mut pattern = vec![false; nz * nz];
+        for g in 0..3 {
+            let p = self.group_pattern(&probes, g, |lag, z, h| {
+                tape::add_hessian(lag, z, &all, h);
+            });
+            pattern.iter_mut().zip(p).for_each(|(a, b)| *a |= b);
+        }
+        tape::cover(nz, &pattern)
     }
 
     fn end_fn(&self) -> EndFn<'_, F> {
@@ -909,12 +960,35 @@ impl<F: OcpFunctions> Transcription<F> {
         }
         // Every point's local Hessian (zero where its weights vanish or for the structure).
         let mut hs = vec![0.0; npts * nz * nz];
+        let tape_mode = self.settings.second_derivatives == SecondDerivatives::Tape;
         let plans = match eval {
-            Some((x, _, _)) if nz > 0 => Some(self.plans.get_or_init(|| self.make_plans(x))),
+            Some((x, _, _)) if nz > 0 && !tape_mode => {
+                Some(self.plans.get_or_init(|| self.make_plans(x)))
+            }
+            _ => None,
+        };
+        let directions = match eval {
+            Some((x, _, _)) if nz > 0 && tape_mode => Some(
+                self.tape_directions
+                    .get_or_init(|| self.make_tape_directions(x)),
+            ),
             _ => None,
         };
         let local = |k: usize, h: &mut [f64]| {
             let (al, be) = (&alpha[k * no..(k + 1) * no], &beta[k * no..(k + 1) * no]);
+            if let (Some((x, _, _)), Some(dirs)) = (eval, directions) {
+                if al.iter().chain(be).all(|&w| w == 0.0) {
+                    return;
+                }
+                let mut z = vec![0.0; nz];
+                self.gather_point(x, k, &mut z);
+                let lag = PointLagrangian {
+                    point: self.point_fn(k),
+                    alpha: al,
+                    beta: be,
+                };
+                tape::add_hessian(&lag, &z, dirs, h);
+            }
             if let (Some((x, _, _)), Some(plans)) = (eval, plans) {
                 let mut z = vec![0.0; nz];
                 self.gather_point(x, k, &mut z);

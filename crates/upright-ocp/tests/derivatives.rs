@@ -4,7 +4,7 @@
 
 use upright_ocp::{
     Bounds, Endpoints, MidpointControls, Nlp, Ocp, OcpFunctions, OcpSpec, Point, Scalar, Scheme,
-    Transcription, TranscriptionSettings,
+    SecondDerivatives, Transcription, TranscriptionSettings,
 };
 
 #[derive(Clone, Copy)]
@@ -100,7 +100,9 @@ fn grad_lagrangian(t: &Transcription<Rocket>, x: &[f64], sigma: f64, lambda: &[f
 }
 
 fn check(scheme: Scheme, midpoints: MidpointControls, path_at_mid: bool, free_t0: bool) {
-    check_with(scheme, midpoints, path_at_mid, free_t0, false);
+    for mode in [SecondDerivatives::Duals, SecondDerivatives::Tape] {
+        check_mode(scheme, midpoints, path_at_mid, free_t0, false, mode);
+    }
 }
 
 fn check_with(
@@ -110,8 +112,21 @@ fn check_with(
     free_t0: bool,
     sparse: bool,
 ) -> usize {
+    let mode = TranscriptionSettings::new(scheme, 3).second_derivatives;
+    check_mode(scheme, midpoints, path_at_mid, free_t0, sparse, mode)
+}
+
+fn check_mode(
+    scheme: Scheme,
+    midpoints: MidpointControls,
+    path_at_mid: bool,
+    free_t0: bool,
+    sparse: bool,
+    mode: SecondDerivatives,
+) -> usize {
     let mut ts = TranscriptionSettings::new(scheme, 3);
     ts.sparse_local_patterns = sparse;
+    ts.second_derivatives = mode;
     ts.mesh = upright_ocp::Mesh::Fractions(vec![0.0, 0.2, 0.65, 1.0]);
     ts.midpoint_controls = midpoints;
     ts.path_constraints_at_midpoints = path_at_mid;
@@ -124,7 +139,8 @@ fn check_with(
     let sigma = 0.7;
     let h = 1e-6;
     let label = format!(
-        "{scheme:?} {midpoints:?} mid-path {path_at_mid} free-t0 {free_t0} sparse {sparse}"
+        "{scheme:?} {midpoints:?} mid-path {path_at_mid} free-t0 {free_t0} sparse {sparse} \
+         {mode:?}"
     );
 
     // Gradient.
@@ -248,4 +264,77 @@ fn derivatives_hermite_simpson() {
         }
     }
     check(Scheme::HermiteSimpson, MidpointControls::Free, true, true);
+}
+
+/// The largest relative difference between the Hessians of the Lagrangian computed on a
+/// tape and in dual numbers, at three random points and multipliers.
+fn tape_against_duals<F: OcpFunctions + Clone>(
+    spec: &OcpSpec,
+    functions: &F,
+    ts: &TranscriptionSettings,
+    rng: &mut Lcg,
+) -> f64 {
+    let make = |mode| {
+        let mut ts = ts.clone();
+        ts.second_derivatives = mode;
+        Transcription::new(Ocp::new(spec.clone(), functions.clone()).unwrap(), ts).unwrap()
+    };
+    let (tape, duals) = (
+        make(SecondDerivatives::Tape),
+        make(SecondDerivatives::Duals),
+    );
+    let (n, m) = (Nlp::num_variables(&tape), Nlp::num_constraints(&tape));
+    let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
+    tape.variable_bounds(&mut lo, &mut hi);
+    let mut worst = 0.0_f64;
+    for _ in 0..3 {
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let r = 0.5 + 0.4 * rng.next();
+                if lo[i].is_finite() && hi[i].is_finite() {
+                    lo[i] + r * (hi[i] - lo[i])
+                } else {
+                    2.0 * rng.next()
+                }
+            })
+            .collect();
+        let lambda: Vec<f64> = (0..m).map(|_| rng.next()).collect();
+        let sigma = 0.5 + rng.next().abs();
+        let nh = tape.hessian_structure().0.len();
+        let (mut a, mut b) = (vec![0.0; nh], vec![0.0; nh]);
+        assert!(tape.hessian_values(&x, sigma, &lambda, &mut a));
+        assert!(duals.hessian_values(&x, sigma, &lambda, &mut b));
+        for (x, y) in a.iter().zip(&b) {
+            worst = worst.max((x - y).abs() / (1.0 + y.abs()));
+        }
+    }
+    worst
+}
+
+/// Both ways of computing second derivatives give the same Hessian to rounding, on the
+/// problem above (every scheme, free initial time or not) and on the small problems of
+/// the crate.
+#[test]
+fn tape_and_dual_hessians_agree() {
+    use upright_ocp::problems::{cart_pole, ioc_lower};
+    let mut rng = Lcg(7);
+    for scheme in [Scheme::Euler, Scheme::Trapezoidal, Scheme::HermiteSimpson] {
+        for free_t0 in [false, true] {
+            let mut ts = TranscriptionSettings::new(scheme, 4);
+            ts.path_constraints_at_midpoints = true;
+            let d = tape_against_duals(&spec(free_t0), &Rocket, &ts, &mut rng);
+            assert!(d < 1e-10, "rocket {scheme:?} free-t0 {free_t0}: {d:e}");
+        }
+    }
+    let ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 5);
+    let d = tape_against_duals(
+        &cart_pole::spec(20.0),
+        &cart_pole::CartPole::default(),
+        &ts,
+        &mut rng,
+    );
+    assert!(d < 1e-10, "cart-pole: {d:e}");
+    let w = [1.0, 2.0, 0.5, 0.1];
+    let d = tape_against_duals(&ioc_lower::spec(w), &ioc_lower::IocLower, &ts, &mut rng);
+    assert!(d < 1e-10, "ioc lower level: {d:e}");
 }

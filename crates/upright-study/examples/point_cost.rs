@@ -4,7 +4,8 @@
 use std::time::Instant;
 use upright_model::{read_file, ReadOptions};
 use upright_ocp::{
-    Bounds, MidpointControls, Nlp, Ocp, Scheme, Trajectory, Transcription, TranscriptionSettings,
+    Bounds, MidpointControls, Nlp, Ocp, Scheme, SecondDerivatives, Trajectory, Transcription,
+    TranscriptionSettings,
 };
 use upright_study::torque_driven::{Task, TorqueDriven};
 
@@ -30,48 +31,70 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         weights: (1.0, 1e-3),
     });
     let intervals = 10;
-    let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
-    ts.midpoint_controls = MidpointControls::Free;
-    ts.path_constraints_at_midpoints = true;
-    let t = Transcription::new(Ocp::new(spec, f)?, ts)?;
-    let mut x0 = q0.clone();
-    x0.extend(vec![0.0; n]);
-    let guess = Trajectory::constant(0.0, 1.0, &x0, &vec![0.1; na + n], &[]);
-    let mut x = t.initial_point(&guess)?;
-    let (nv, m) = (Nlp::num_variables(&t), Nlp::num_constraints(&t));
-    let (mut c, mut jv) = (vec![0.0; m], vec![0.0; t.jacobian_structure().0.len()]);
-    let mut hv = vec![0.0; t.hessian_structure().0.len()];
-    let lambda = vec![0.5; m];
-    // The first Hessian makes the block plan (dense Hessians at probe points): not timed.
-    t.hessian_values(&x, 1.0, &lambda, &mut hv);
-    let pts = t.num_points() as f64;
-    let reps = 3;
-    let mut time = |label: &str, f: &mut dyn FnMut(&mut [f64])| {
-        let start = Instant::now();
-        for r in 0..reps {
-            x[0] += 1e-9 * (r + 1) as f64;
-            f(&mut x);
+    let mut reference: Option<Vec<f64>> = None;
+    for mode in [SecondDerivatives::Duals, SecondDerivatives::Tape] {
+        let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
+        ts.midpoint_controls = MidpointControls::Free;
+        ts.path_constraints_at_midpoints = true;
+        ts.second_derivatives = mode;
+        let t = Transcription::new(Ocp::new(spec.clone(), f.clone())?, ts)?;
+        let mut x0 = q0.clone();
+        x0.extend(vec![0.0; n]);
+        let guess = Trajectory::constant(0.0, 1.0, &x0, &vec![0.1; na + n], &[]);
+        let mut x = t.initial_point(&guess)?;
+        let (nv, m) = (Nlp::num_variables(&t), Nlp::num_constraints(&t));
+        let (mut c, mut jv) = (vec![0.0; m], vec![0.0; t.jacobian_structure().0.len()]);
+        let mut hv = vec![0.0; t.hessian_structure().0.len()];
+        let lambda = vec![0.5; m];
+        // The first Hessian makes the block plan or the tape directions (Hessians at probe
+        // points): not timed.
+        t.hessian_values(&x, 1.0, &lambda, &mut hv);
+        match &reference {
+            None => reference = Some(hv.clone()),
+            Some(r) => {
+                let worst = r
+                    .iter()
+                    .zip(&hv)
+                    .map(|(a, b)| (a - b).abs() / (1.0 + a.abs()))
+                    .fold(0.0, f64::max);
+                println!("largest relative difference from the dual-number Hessian: {worst:.1e}");
+            }
         }
-        let s = start.elapsed().as_secs_f64() / reps as f64;
-        println!("{label:<12} {:>10.1} µs per point", s * 1e6 / pts);
-    };
-    println!(
-        "{nv} variables, {m} constraints, {} Jacobian and {} Hessian non-zeros",
-        jv.len(),
-        hv.len()
-    );
-    time("constraints", &mut |x| {
-        t.constraints(x, &mut c);
-    });
-    time("jacobian", &mut |x| {
-        t.jacobian_values(x, &mut jv);
-    });
-    time("hessian", &mut |x| {
-        t.hessian_values(x, 1.0, &lambda, &mut hv);
-    });
-    println!(
-        "Hessian passes per point (dynamics, path constraints, integrands): {:?}",
-        t.hessian_evaluations_per_point()
-    );
+        let pts = t.num_points() as f64;
+        let reps = 3;
+        let mut time = |label: &str, f: &mut dyn FnMut(&mut [f64])| {
+            let start = Instant::now();
+            for r in 0..reps {
+                x[0] += 1e-9 * (r + 1) as f64;
+                f(&mut x);
+            }
+            let s = start.elapsed().as_secs_f64() / reps as f64;
+            println!("{label:<12} {:>10.1} µs per point", s * 1e6 / pts);
+        };
+        println!(
+            "{mode:?}: {nv} variables, {m} constraints, {} Jacobian and {} Hessian non-zeros",
+            jv.len(),
+            hv.len()
+        );
+        time("constraints", &mut |x| {
+            t.constraints(x, &mut c);
+        });
+        time("jacobian", &mut |x| {
+            t.jacobian_values(x, &mut jv);
+        });
+        time("hessian", &mut |x| {
+            t.hessian_values(x, 1.0, &lambda, &mut hv);
+        });
+        match mode {
+            SecondDerivatives::Duals => println!(
+                "Hessian passes per point (dynamics, path constraints, integrands): {:?}",
+                t.hessian_evaluations_per_point()
+            ),
+            SecondDerivatives::Tape => println!(
+                "tape sweep directions per point: {:?}",
+                t.hessian_tape_directions()
+            ),
+        }
+    }
     Ok(())
 }

@@ -104,3 +104,83 @@ fn unknown_actuator_in_effort_weights_names_the_known_ones() {
         "{msg}"
     );
 }
+
+/// The Hessian of the Lagrangian recorded on a tape equals the dual-number one to
+/// 1e-10 of its largest entry on the sit-to-stand problem, at random points around the default
+/// posture with random multipliers.
+#[test]
+fn tape_hessian_equals_dual_hessian() {
+    use upright_ocp::{
+        MidpointControls, Nlp, Ocp, Scheme, SecondDerivatives, Transcription, TranscriptionSettings,
+    };
+    use upright_study::torque_driven::Task;
+    let raw = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
+    let q0 = raw.default_q();
+    let spheres: Vec<(String, Bounds)> = ["IF1", "IF5", "PF1", "PF5"]
+        .iter()
+        .map(|s| (s.to_string(), Bounds::new(3.0, 500.0)))
+        .collect();
+    let f = TorqueDriven::new(raw, &spheres, &[], 2.0).unwrap();
+    let spec = f.spec(&Task {
+        duration: (0.8, 1.2),
+        q_start: q0.clone(),
+        q_end: q0.clone(),
+        free_at_end: vec![],
+        coordinate_bounds: vec![],
+        max_acceleration: 200.0,
+        weights: (1.0, 1e-3),
+    });
+    let make = |mode| {
+        let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 3);
+        ts.midpoint_controls = MidpointControls::Free;
+        ts.path_constraints_at_midpoints = true;
+        ts.second_derivatives = mode;
+        Transcription::new(Ocp::new(spec.clone(), f.clone()).unwrap(), ts).unwrap()
+    };
+    let (tape, duals) = (
+        make(SecondDerivatives::Tape),
+        make(SecondDerivatives::Duals),
+    );
+    let n = Nlp::num_variables(&tape);
+    let m = Nlp::num_constraints(&tape);
+    let (nq, nb) = (q0.len(), spec.num_states() + spec.num_controls());
+    let mut seed = 0x1234_5678_u64;
+    let mut r = move || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let nh = tape.hessian_structure().0.len();
+    for _ in 0..3 {
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let a = i % nb;
+                if i >= n - 1 {
+                    1.0 + 0.1 * r()
+                } else if a < nq {
+                    q0[a] + 0.2 * r()
+                } else {
+                    r()
+                }
+            })
+            .collect();
+        let lambda: Vec<f64> = (0..m).map(|_| r()).collect();
+        let (mut a, mut b) = (vec![0.0; nh], vec![0.0; nh]);
+        assert!(tape.hessian_values(&x, 0.7, &lambda, &mut a));
+        assert!(duals.hessian_values(&x, 0.7, &lambda, &mut b));
+        // Entries sum terms of very different sizes (contact stiffness at random
+        // penetrations gives entries up to 1e7 beside others of 1e3 cancelling to
+        // rounding, e.g. 9.6 from terms of 1e7), summed in different orders: compare
+        // against the largest entry.
+        let big = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            let d = (x - y).abs();
+            assert!(
+                d < 1e-10 * (1.0 + big),
+                "entry {k}: tape {x} vs duals {y} (largest entry {big:e})"
+            );
+        }
+        assert!(b.iter().any(|&v| v.abs() > 1.0));
+    }
+}
