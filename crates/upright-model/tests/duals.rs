@@ -116,7 +116,7 @@ fn forward_dynamics_inverts_inverse_dynamics() {
 }
 
 #[test]
-fn second_derivatives_in_hyper_duals_match_differences_of_first() {
+fn derivatives_in_hyper_duals_match_differences_of_first() {
     use num_dual::HyperDual64;
     let m = model();
     let (q, u, a) = state(&m);

@@ -47,8 +47,8 @@ pub use problem::{
     ConstraintSpec, ControlSpec, CostSpec, MidpointRule, OcpSpec, ParameterSpec, StateSpec,
 };
 pub use settings::{
-    Backend, HessianMode, Mesh, MidpointControls, Parallelism, Scheme, SecondDerivatives,
-    SolverSettings, TranscriptionSettings, PARALLEL_CHUNK, PARALLEL_MIN_SECONDS,
+    Backend, Derivatives, HessianMode, Mesh, MidpointControls, Parallelism, Scheme, SolverSettings,
+    TranscriptionSettings, PARALLEL_CHUNK, PARALLEL_MIN_SECONDS,
 };
 pub use solution::{Solution, TermValue, Timings, Violation};
 pub use status::SolveStatus;

@@ -118,22 +118,26 @@ pub struct TranscriptionSettings {
     /// does not depend on the point (no branches that switch terms on and off).
     #[serde(default)]
     pub sparse_local_patterns: bool,
-    /// How each point's Hessian of the Lagrangian is computed (both exact).
+    /// How each point's Jacobian and Hessian of the Lagrangian are computed (both ways
+    /// exact).
     #[serde(default)]
-    pub second_derivatives: SecondDerivatives,
+    pub derivatives: Derivatives,
 }
 
-/// How the per-point Hessians of the Lagrangian are computed. Both are exact (to
-/// rounding); they differ in cost.
+/// How the per-point derivatives (Jacobians of the outputs, Hessians of the Lagrangian)
+/// are computed. Both are exact (to rounding); they differ in cost.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum SecondDerivatives {
-    /// Forward-mode second-order dual numbers (`HyperDualSVec64`), one pass per block of
-    /// the Hessian that can be nonzero.
-    #[default]
+pub enum Derivatives {
+    /// Forward-mode dual numbers: Jacobians in chunks of `DualSVec64`, Hessians in
+    /// `HyperDualSVec64`, one pass per block of the Hessian that can be nonzero.
     Duals,
-    /// One recording of the point's Lagrangian on a tape, then forward-over-reverse
-    /// sweeps in the directions of a vertex cover of the Hessian's pattern.
+    /// One recording of the point's functions on a tape: Jacobians from one forward
+    /// sweep in every direction, Hessians from forward-over-reverse sweeps in the
+    /// directions of a vertex cover of the Hessian's pattern (default: the same
+    /// derivatives as [`Derivatives::Duals`] to rounding, the Hessian 16 times cheaper on
+    /// the sit-to-stand problem; see BENCHMARKS.md).
+    #[default]
     Tape,
 }
 
@@ -169,7 +173,7 @@ impl TranscriptionSettings {
             path_constraints_at_midpoints: false,
             parallel: Parallelism::Auto,
             sparse_local_patterns: false,
-            second_derivatives: SecondDerivatives::default(),
+            derivatives: Derivatives::default(),
         }
     }
 }

@@ -10,8 +10,8 @@ use crate::ocp::Ocp;
 use crate::pieces::{Dims, EndFn, EndLagrangian, Parts, PointFn, PointLagrangian};
 use crate::problem::MidpointRule;
 use crate::settings::{
-    MidpointControls, Parallelism, Scheme, SecondDerivatives, TranscriptionSettings,
-    PARALLEL_CHUNK, PARALLEL_MIN_SECONDS,
+    Derivatives, MidpointControls, Parallelism, Scheme, TranscriptionSettings, PARALLEL_CHUNK,
+    PARALLEL_MIN_SECONDS,
 };
 use crate::sparsity::{Pattern, PatternBuilder, Sink, ValueWriter};
 use crate::tape;
@@ -98,7 +98,7 @@ pub struct Transcription<F> {
     /// Block plans of the point Hessian, one per output group (dynamics, path
     /// constraints, integrands), made at the first Hessian evaluation.
     plans: OnceLock<[HessianPlan; 3]>,
-    /// With [`SecondDerivatives::Tape`]: the local variables whose Hessian columns the
+    /// With [`Derivatives::Tape`]: the local variables whose Hessian columns the
     /// tape sweeps compute (a vertex cover of the point Hessian's pattern), found at the
     /// first Hessian evaluation.
     tape_directions: OnceLock<Vec<usize>>,
@@ -442,7 +442,7 @@ impl<F: OcpFunctions> Transcription<F> {
             .map(|p| [p[0].evaluations(), p[1].evaluations(), p[2].evaluations()])
     }
 
-    /// Directions of the tape sweeps per point (with [`SecondDerivatives::Tape`]), once
+    /// Directions of the tape sweeps per point (with [`Derivatives::Tape`]), once
     /// the first Hessian has been evaluated.
     pub fn hessian_tape_directions(&self) -> Option<usize> {
         self.tape_directions.get().map(Vec::len)
@@ -586,6 +586,9 @@ impl<F: OcpFunctions> Transcription<F> {
             self.gather_point(x, k, &mut z);
             let pf = self.point_fn(k);
             match jo {
+                Some(jo) if self.settings.derivatives == Derivatives::Tape => {
+                    tape::jacobian(&pf, &z, o, jo)
+                }
                 Some(jo) => jacobian(&pf, &z, o, jo),
                 None => {
                     o.iter_mut().for_each(|v| *v = 0.0);
@@ -960,7 +963,7 @@ impl<F: OcpFunctions> Transcription<F> {
         }
         // Every point's local Hessian (zero where its weights vanish or for the structure).
         let mut hs = vec![0.0; npts * nz * nz];
-        let tape_mode = self.settings.second_derivatives == SecondDerivatives::Tape;
+        let tape_mode = self.settings.derivatives == Derivatives::Tape;
         let plans = match eval {
             Some((x, _, _)) if nz > 0 && !tape_mode => {
                 Some(self.plans.get_or_init(|| self.make_plans(x)))

@@ -3,8 +3,8 @@
 //! endpoint constraints, for every scheme.
 
 use upright_ocp::{
-    Bounds, Endpoints, MidpointControls, Nlp, Ocp, OcpFunctions, OcpSpec, Point, Scalar, Scheme,
-    SecondDerivatives, Transcription, TranscriptionSettings,
+    Bounds, Derivatives, Endpoints, MidpointControls, Nlp, Ocp, OcpFunctions, OcpSpec, Point,
+    Scalar, Scheme, Transcription, TranscriptionSettings,
 };
 
 #[derive(Clone, Copy)]
@@ -100,7 +100,7 @@ fn grad_lagrangian(t: &Transcription<Rocket>, x: &[f64], sigma: f64, lambda: &[f
 }
 
 fn check(scheme: Scheme, midpoints: MidpointControls, path_at_mid: bool, free_t0: bool) {
-    for mode in [SecondDerivatives::Duals, SecondDerivatives::Tape] {
+    for mode in [Derivatives::Duals, Derivatives::Tape] {
         check_mode(scheme, midpoints, path_at_mid, free_t0, false, mode);
     }
 }
@@ -112,7 +112,7 @@ fn check_with(
     free_t0: bool,
     sparse: bool,
 ) -> usize {
-    let mode = TranscriptionSettings::new(scheme, 3).second_derivatives;
+    let mode = TranscriptionSettings::new(scheme, 3).derivatives;
     check_mode(scheme, midpoints, path_at_mid, free_t0, sparse, mode)
 }
 
@@ -122,11 +122,11 @@ fn check_mode(
     path_at_mid: bool,
     free_t0: bool,
     sparse: bool,
-    mode: SecondDerivatives,
+    mode: Derivatives,
 ) -> usize {
     let mut ts = TranscriptionSettings::new(scheme, 3);
     ts.sparse_local_patterns = sparse;
-    ts.second_derivatives = mode;
+    ts.derivatives = mode;
     ts.mesh = upright_ocp::Mesh::Fractions(vec![0.0, 0.2, 0.65, 1.0]);
     ts.midpoint_controls = midpoints;
     ts.path_constraints_at_midpoints = path_at_mid;
@@ -276,13 +276,10 @@ fn tape_against_duals<F: OcpFunctions + Clone>(
 ) -> f64 {
     let make = |mode| {
         let mut ts = ts.clone();
-        ts.second_derivatives = mode;
+        ts.derivatives = mode;
         Transcription::new(Ocp::new(spec.clone(), functions.clone()).unwrap(), ts).unwrap()
     };
-    let (tape, duals) = (
-        make(SecondDerivatives::Tape),
-        make(SecondDerivatives::Duals),
-    );
+    let (tape, duals) = (make(Derivatives::Tape), make(Derivatives::Duals));
     let (n, m) = (Nlp::num_variables(&tape), Nlp::num_constraints(&tape));
     let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
     tape.variable_bounds(&mut lo, &mut hi);

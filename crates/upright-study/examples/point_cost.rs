@@ -4,7 +4,7 @@
 use std::time::Instant;
 use upright_model::{read_file, ReadOptions};
 use upright_ocp::{
-    Bounds, MidpointControls, Nlp, Ocp, Scheme, SecondDerivatives, Trajectory, Transcription,
+    Bounds, Derivatives, MidpointControls, Nlp, Ocp, Scheme, Trajectory, Transcription,
     TranscriptionSettings,
 };
 use upright_study::torque_driven::{Task, TorqueDriven};
@@ -32,11 +32,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     });
     let intervals = 10;
     let mut reference: Option<Vec<f64>> = None;
-    for mode in [SecondDerivatives::Duals, SecondDerivatives::Tape] {
+    for mode in [Derivatives::Duals, Derivatives::Tape] {
         let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
         ts.midpoint_controls = MidpointControls::Free;
         ts.path_constraints_at_midpoints = true;
-        ts.second_derivatives = mode;
+        ts.derivatives = mode;
         let t = Transcription::new(Ocp::new(spec.clone(), f.clone())?, ts)?;
         let mut x0 = q0.clone();
         x0.extend(vec![0.0; n]);
@@ -86,11 +86,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t.hessian_values(x, 1.0, &lambda, &mut hv);
         });
         match mode {
-            SecondDerivatives::Duals => println!(
+            Derivatives::Duals => println!(
                 "Hessian passes per point (dynamics, path constraints, integrands): {:?}",
                 t.hessian_evaluations_per_point()
             ),
-            SecondDerivatives::Tape => println!(
+            Derivatives::Tape => println!(
                 "tape sweep directions per point: {:?}",
                 t.hessian_tape_directions()
             ),

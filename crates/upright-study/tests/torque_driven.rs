@@ -111,7 +111,7 @@ fn unknown_actuator_in_effort_weights_names_the_known_ones() {
 #[test]
 fn tape_hessian_equals_dual_hessian() {
     use upright_ocp::{
-        MidpointControls, Nlp, Ocp, Scheme, SecondDerivatives, Transcription, TranscriptionSettings,
+        Derivatives, MidpointControls, Nlp, Ocp, Scheme, Transcription, TranscriptionSettings,
     };
     use upright_study::torque_driven::Task;
     let raw = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
@@ -134,13 +134,10 @@ fn tape_hessian_equals_dual_hessian() {
         let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 3);
         ts.midpoint_controls = MidpointControls::Free;
         ts.path_constraints_at_midpoints = true;
-        ts.second_derivatives = mode;
+        ts.derivatives = mode;
         Transcription::new(Ocp::new(spec.clone(), f.clone()).unwrap(), ts).unwrap()
     };
-    let (tape, duals) = (
-        make(SecondDerivatives::Tape),
-        make(SecondDerivatives::Duals),
-    );
+    let (tape, duals) = (make(Derivatives::Tape), make(Derivatives::Duals));
     let n = Nlp::num_variables(&tape);
     let m = Nlp::num_constraints(&tape);
     let (nq, nb) = (q0.len(), spec.num_states() + spec.num_controls());

@@ -15,7 +15,7 @@ mod var;
 
 pub(crate) use second_order::cover;
 
-use crate::local::LocalScalarFn;
+use crate::local::{LocalScalarFn, LocalVectorFn};
 use record::{record, Recording};
 use second_order::Sweeps;
 use std::cell::RefCell;
@@ -40,6 +40,23 @@ pub(crate) fn add_hessian<F: LocalScalarFn>(
         *rec = record(z, buffer, |vars| vec![f.eval(vars)]);
         sweeps.add_hessian(rec, &[1.0], dirs, hess);
         rec.values[0]
+    })
+}
+
+/// Values and dense row-major Jacobian (`n_out × n_in`) of `f` at `z`, from one
+/// recording and one forward sweep in every input direction.
+pub(crate) fn jacobian<F: LocalVectorFn>(f: &F, z: &[f64], vals: &mut [f64], jac: &mut [f64]) {
+    WORK.with(|w| {
+        let mut w = w.borrow_mut();
+        let (rec, sweeps) = &mut *w;
+        let buffer = std::mem::take(rec);
+        *rec = record(z, buffer, |vars| {
+            let mut out = vec![var::TapeVar::constant(0.0); f.n_out()];
+            f.eval(vars, &mut out);
+            out
+        });
+        vals.copy_from_slice(&rec.values);
+        sweeps.jacobian(rec, jac);
     })
 }
 
@@ -122,6 +139,31 @@ mod tests {
         let dirs = cover(n, &nz);
         assert_eq!(dirs, vec![0, 1]);
         compare(&Star, &z, &dirs);
+    }
+
+    struct Outputs;
+    impl LocalVectorFn for Outputs {
+        fn n_out(&self) -> usize {
+            4
+        }
+        fn eval<S: Scalar>(&self, z: &[S], out: &mut [S]) {
+            out[0] = Everything.eval(z);
+            out[1] = z[2];
+            out[2] = z[1] + 3.0;
+            out[3] = S::cst(2.0);
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_duals() {
+        let z = [0.7, -0.4, 1.3, 0.25];
+        let (mut v0, mut j0) = ([0.0; 4], [0.0; 16]);
+        crate::local::jacobian(&Outputs, &z, &mut v0, &mut j0);
+        let (mut v, mut j) = ([0.0; 4], [9.0; 16]);
+        jacobian(&Outputs, &z, &mut v, &mut j);
+        for (a, b) in v.iter().zip(&v0).chain(j.iter().zip(&j0)) {
+            assert!((a - b).abs() < 1e-12 * (1.0 + b.abs()), "{a} vs {b}");
+        }
     }
 
     #[test]

@@ -133,6 +133,22 @@ impl Sweeps {
         }
     }
 
+    /// The dense Jacobian (row-major `outputs × inputs`) of every output: one forward
+    /// sweep in every input direction.
+    pub fn jacobian(&mut self, rec: &Recording, jac: &mut [f64]) {
+        let n = rec.inputs;
+        let dirs: Vec<usize> = (0..n).collect();
+        self.forward(rec, &dirs);
+        for (row, &o) in jac.chunks_mut(n.max(1)).zip(&rec.outputs) {
+            let o = o as usize;
+            if o < self.live.len() && self.live[o] {
+                row.copy_from_slice(&self.tangent[o * n..o * n + n]);
+            } else {
+                row.iter_mut().for_each(|v| *v = 0.0);
+            }
+        }
+    }
+
     /// The forward sweep: tangents of every node in the directions `dirs`.
     fn forward(&mut self, rec: &Recording, dirs: &[usize]) {
         let w = dirs.len();
