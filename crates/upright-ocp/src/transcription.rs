@@ -101,7 +101,7 @@ pub struct Transcription<F> {
     /// With [`Derivatives::Tape`]: the local variables whose Hessian columns the
     /// tape sweeps compute (a vertex cover of the point Hessian's pattern), found at the
     /// first Hessian evaluation.
-    tape_directions: OnceLock<Vec<usize>>,
+    tape_directions: OnceLock<tape::Directions>,
     /// Which local variables each state's dynamics depends on (`nx × nz_point`,
     /// row-major): the defect rows' Jacobian pattern, found at set-up.
     dynamics_pattern: Vec<bool>,
@@ -445,7 +445,7 @@ impl<F: OcpFunctions> Transcription<F> {
     /// Directions of the tape sweeps per point (with [`Derivatives::Tape`]), once
     /// the first Hessian has been evaluated.
     pub fn hessian_tape_directions(&self) -> Option<usize> {
-        self.tape_directions.get().map(Vec::len)
+        self.tape_directions.get().map(tape::Directions::width)
     }
 
     /// The output range of group `g` (0 dynamics, 1 path constraints, 2 integrands).
@@ -530,10 +530,10 @@ impl<F: OcpFunctions> Transcription<F> {
 
     /// The tape sweeps' directions: a vertex cover of the union of every output group's
     /// point-Hessian pattern at the probe points of `x` (each found with every direction).
-    fn make_tape_directions(&self, x: &[f64]) -> Vec<usize> {
+    fn make_tape_directions(&self, x: &[f64]) -> tape::Directions {
         let nz = self.dims.nz_point();
         let probes = self.probes(x);
-        let all: Vec<usize> = (0..nz).collect();
+        let all = tape::Directions::all(nz);
         let mut pattern = vec![false; nz * nz];
         for g in 0..3 {
             let p = self.group_pattern(&probes, g, |lag, z, h| {
@@ -541,7 +541,7 @@ impl<F: OcpFunctions> Transcription<F> {
             });
             pattern.iter_mut().zip(p).for_each(|(a, b)| *a |= b);
         }
-        tape::cover(nz, &pattern)
+        tape::Directions::cover(nz, &pattern)
     }
 
     fn end_fn(&self) -> EndFn<'_, F> {

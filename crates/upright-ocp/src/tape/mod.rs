@@ -13,7 +13,7 @@ mod record;
 mod second_order;
 mod var;
 
-pub(crate) use second_order::cover;
+pub(crate) use second_order::Directions;
 
 use crate::local::{LocalScalarFn, LocalVectorFn};
 use record::{record, Recording};
@@ -25,12 +25,12 @@ thread_local! {
 }
 
 /// Adds the Hessian of `f` at `z` (row-major `n × n`, both triangles) to `hess` from the
-/// columns `dirs` (increasing; exact when they cover the Hessian's pattern, see
-/// [`cover`]) and returns the value of `f`.
+/// directions `dirs` (exact when they cover the Hessian's pattern, see
+/// [`Directions::cover`]) and returns the value of `f`.
 pub(crate) fn add_hessian<F: LocalScalarFn>(
     f: &F,
     z: &[f64],
-    dirs: &[usize],
+    dirs: &Directions,
     hess: &mut [f64],
 ) -> f64 {
     WORK.with(|w| {
@@ -94,7 +94,7 @@ mod tests {
         }
     }
 
-    fn compare<F: LocalScalarFn>(f: &F, z: &[f64], dirs: &[usize]) {
+    fn compare<F: LocalScalarFn>(f: &F, z: &[f64], dirs: &Directions) {
         let n = z.len();
         let mut want = vec![0.0; n * n];
         let v0 = hessian(f, z, &mut want);
@@ -115,17 +115,17 @@ mod tests {
     #[test]
     fn full_directions_match_hyperdual() {
         let z = [0.7, -0.4, 1.3, 0.25];
-        compare(&Everything, &z, &[0, 1, 2, 3]);
+        compare(&Everything, &z, &Directions::all(4));
         assert!(nodes(&Everything, &z) > 4);
     }
 
     /// `x0` couples to everything, the others only to `x0` and `x1`: {x0, x1} covers the
-    /// pattern.
+    /// off-diagonal pattern; `x2` and `x5` have diagonal entries of their own.
     struct Star;
     impl LocalScalarFn for Star {
         fn eval<S: Scalar>(&self, z: &[S]) -> S {
             let l = z[2] * 2.0 + z[3] * 3.0 - z[4];
-            z[0].sin() * l + z[1] * z[1] * z[0] + z[1] * z[4] + z[5]
+            z[0].sin() * l + z[1] * z[1] * z[0] + z[1] * z[4] + z[5].exp() + z[2].powi(3)
         }
     }
 
@@ -136,8 +136,10 @@ mod tests {
         let mut h = vec![0.0; n * n];
         hessian(&Star, &z, &mut h);
         let nz: Vec<bool> = h.iter().map(|&v| v != 0.0).collect();
-        let dirs = cover(n, &nz);
-        assert_eq!(dirs, vec![0, 1]);
+        let dirs = Directions::cover(n, &nz);
+        assert_eq!(dirs.single, vec![0, 1]);
+        assert_eq!(dirs.bundle, vec![2, 5]);
+        assert_eq!(dirs.width(), 3);
         compare(&Star, &z, &dirs);
     }
 

@@ -5,9 +5,11 @@
 //! tangents `ṫ_i = ∂v_i/∂z_D` (a vector of `|D|` entries per node), one reverse sweep the
 //! adjoints `v̄_i = ∂φ/∂v_i` and their tangents `v̄̇_i = ∂v̄_i/∂z_D`. At the end the tangent
 //! adjoint of input `j` is row `j` of `∇²φ` restricted to the columns `D`. When every
-//! nonzero entry `(i, j)` of the Hessian has `i` or `j` in `D` (a vertex cover of its
-//! pattern, see [`cover`]) that gives the whole Hessian, at a cost of a few times `|D|`
-//! value evaluations whatever the number of outputs.
+//! off-diagonal nonzero `(i, j)` of the Hessian has `i` or `j` in `D` (a vertex cover of
+//! its pattern, see [`Directions::cover`]) that gives the whole Hessian but the diagonal
+//! of the other variables; those are independent (no entry couples two of them), so one
+//! more direction, their sum, gives their diagonal entries all at once. The cost is a few
+//! times `|D| + 1` value evaluations whatever the number of outputs.
 
 use super::record::{Recording, NONE};
 
@@ -34,18 +36,69 @@ fn axpy(y: &mut [f64], c: f64, x: &[f64]) {
     }
 }
 
+/// The seed directions of the Hessian sweeps.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub(crate) struct Directions {
+    /// Variables with a direction of their own: their whole Hessian column is computed.
+    pub single: Vec<usize>,
+    /// Variables seeded together in one more direction: only their diagonal entries
+    /// are read from it.
+    pub bundle: Vec<usize>,
+}
+
+impl Directions {
+    /// Every one of the first `n` variables in a direction of its own.
+    pub fn all(n: usize) -> Self {
+        Self {
+            single: (0..n).collect(),
+            bundle: Vec::new(),
+        }
+    }
+
+    /// Number of directions swept.
+    pub fn width(&self) -> usize {
+        self.single.len() + usize::from(!self.bundle.is_empty())
+    }
+
+    /// Directions for a symmetric pattern (`n × n`, row-major, `true` where an entry may
+    /// be nonzero): `single` a small vertex cover of its off-diagonal entries (greedily
+    /// the variable covering most entries left), `bundle` the other variables with a
+    /// nonzero diagonal entry. Both increasing.
+    pub fn cover(n: usize, nz: &[bool]) -> Self {
+        let mut chosen = vec![false; n];
+        let open = |chosen: &[bool], i: usize, j: usize| {
+            i != j && !chosen[i] && !chosen[j] && (nz[i * n + j] || nz[j * n + i])
+        };
+        loop {
+            let best = (0..n)
+                .filter(|&i| !chosen[i])
+                .map(|i| (i, (0..n).filter(|&j| open(&chosen, i, j)).count()))
+                .max_by_key(|&(i, c)| (c, std::cmp::Reverse(i)));
+            match best {
+                Some((i, c)) if c > 0 => chosen[i] = true,
+                _ => break,
+            }
+        }
+        Self {
+            single: (0..n).filter(|&i| chosen[i]).collect(),
+            bundle: (0..n).filter(|&i| !chosen[i] && nz[i * n + i]).collect(),
+        }
+    }
+}
+
 impl Sweeps {
     /// Adds `∇²(Σ_k weights_k · output_k)` (row-major `n × n` over the recording's `n`
-    /// inputs, both triangles) to `hess`, from the columns `dirs` (increasing, distinct
-    /// inputs): exact when `dirs` covers the Hessian's pattern.
+    /// inputs, both triangles) to `hess`: the columns of `dirs.single` and the diagonal
+    /// entries of `dirs.bundle`, exact when `dirs` covers the Hessian's pattern (see
+    /// [`Directions::cover`]).
     pub fn add_hessian(
         &mut self,
         rec: &Recording,
         weights: &[f64],
-        dirs: &[usize],
+        dirs: &Directions,
         hess: &mut [f64],
     ) {
-        let w = dirs.len();
+        let w = dirs.width();
         let n = rec.inputs;
         let nodes = &rec.nodes;
         let len = nodes.len();
@@ -114,21 +167,27 @@ impl Sweeps {
                 }
             }
         }
-        let mut pos = vec![usize::MAX; n];
-        for (p, &j) in dirs.iter().enumerate() {
-            pos[j] = p;
+        let mut single = vec![false; n];
+        for &j in &dirs.single {
+            single[j] = true;
         }
         for j in 0..n {
             if !reached[j] {
                 continue;
             }
             let row = &ta[j * w..j * w + w];
-            for (p, &c) in dirs.iter().enumerate() {
+            for (p, &c) in dirs.single.iter().enumerate() {
                 let h = row[p];
                 hess[j * n + c] += h;
-                if pos[j] == usize::MAX {
+                if !single[j] {
                     hess[c * n + j] += h;
                 }
+            }
+        }
+        let last = w - 1;
+        for &j in &dirs.bundle {
+            if reached[j] {
+                hess[j * n + j] += ta[j * w + last];
             }
         }
     }
@@ -137,8 +196,7 @@ impl Sweeps {
     /// sweep in every input direction.
     pub fn jacobian(&mut self, rec: &Recording, jac: &mut [f64]) {
         let n = rec.inputs;
-        let dirs: Vec<usize> = (0..n).collect();
-        self.forward(rec, &dirs);
+        self.forward(rec, &Directions::all(n));
         for (row, &o) in jac.chunks_mut(n.max(1)).zip(&rec.outputs) {
             let o = o as usize;
             if o < self.live.len() && self.live[o] {
@@ -150,8 +208,8 @@ impl Sweeps {
     }
 
     /// The forward sweep: tangents of every node in the directions `dirs`.
-    fn forward(&mut self, rec: &Recording, dirs: &[usize]) {
-        let w = dirs.len();
+    fn forward(&mut self, rec: &Recording, dirs: &Directions) {
+        let w = dirs.width();
         let n = rec.inputs;
         let len = rec.nodes.len();
         if self.tangent.len() < len * w {
@@ -160,7 +218,9 @@ impl Sweeps {
         self.live.clear();
         self.live.resize(len, false);
         let (t, live) = (&mut self.tangent, &mut self.live);
-        for (p, &j) in dirs.iter().enumerate() {
+        let seeds = dirs.single.iter().copied().enumerate();
+        let bundled = dirs.bundle.iter().map(|&j| (w - 1, j));
+        for (p, j) in seeds.chain(bundled) {
             let row = &mut t[j * w..j * w + w];
             row.iter_mut().for_each(|v| *v = 0.0);
             row[p] = 1.0;
@@ -197,28 +257,4 @@ impl Sweeps {
             live[i] = true;
         }
     }
-}
-
-/// A small vertex cover of a symmetric pattern (`n × n`, row-major): every variable with a
-/// nonzero diagonal entry, then greedily the variable covering most of the entries left.
-/// Increasing.
-pub(crate) fn cover(n: usize, nz: &[bool]) -> Vec<usize> {
-    let mut chosen = vec![false; n];
-    for i in 0..n {
-        chosen[i] = nz[i * n + i];
-    }
-    let open = |chosen: &[bool], i: usize, j: usize| {
-        i != j && !chosen[i] && !chosen[j] && (nz[i * n + j] || nz[j * n + i])
-    };
-    loop {
-        let best = (0..n)
-            .filter(|&i| !chosen[i])
-            .map(|i| (i, (0..n).filter(|&j| open(&chosen, i, j)).count()))
-            .max_by_key(|&(i, c)| (c, std::cmp::Reverse(i)));
-        match best {
-            Some((i, c)) if c > 0 => chosen[i] = true,
-            _ => break,
-        }
-    }
-    (0..n).filter(|&i| chosen[i]).collect()
 }
