@@ -1,5 +1,6 @@
 //! Cost of one derivative evaluation of the torque-driven problem on the amputee model:
-//! `cargo run --release -p upright-study --example point_cost`.
+//! `cargo run --release -p upright-study --example point_cost [duals|tape]` (both ways of
+//! computing derivatives when none is named).
 
 use std::time::Instant;
 use upright_model::{read_file, ReadOptions};
@@ -32,7 +33,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     });
     let intervals = 10;
     let mut reference: Option<Vec<f64>> = None;
+    let only = std::env::args().nth(1);
     for mode in [Derivatives::Duals, Derivatives::Tape] {
+        let name = format!("{mode:?}").to_lowercase();
+        if only.as_ref().is_some_and(|o| *o != name) {
+            continue;
+        }
         let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, intervals);
         ts.midpoint_controls = MidpointControls::Free;
         ts.path_constraints_at_midpoints = true;
