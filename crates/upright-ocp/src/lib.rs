@@ -5,9 +5,10 @@
 //! constraints, named and weighted cost terms) bound to functions written once over the
 //! scalar type ([`OcpFunctions`]). A [`Transcription`] lays it onto a grid with one of the
 //! [`Scheme`]s, fixes the sparsity of the constraint Jacobian and of the Hessian of the
-//! Lagrangian once, and evaluates both exactly with dual numbers, point by point. A backend
-//! ([`Backend::Ripopt`] by default, IPOPT behind the `ipopt` feature) solves the resulting
-//! NLP and a [`Solution`] reports status, objective breakdown, worst violations and timings.
+//! Lagrangian once, and evaluates both exactly, point by point (by default from one
+//! recording of each point's functions on a tape, swept forwards and in reverse; or with
+//! dual numbers, see [`Derivatives`]). A backend ([`Backend::Ripopt`] by default, IPOPT
+//! behind the `ipopt` feature) solves the resulting NLP and a [`Solution`] reports status, objective breakdown, worst violations and timings.
 //!
 //! ```text
 //! min  Σ_j w_j ∫ L_j(t, x, u, p) dt + Σ_m w_m M_m(ends)

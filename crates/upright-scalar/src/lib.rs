@@ -2,8 +2,9 @@
 //!
 //! Every function of a model or an optimal control problem is written once, generic over
 //! [`Scalar`]. Simulation evaluates it in `f64`; the optimal-control layer evaluates the same
-//! code in forward-mode dual numbers ([`num_dual`]) to obtain exact first and second
-//! derivatives. No derivative is ever written by hand.
+//! code in forward-mode dual numbers ([`num_dual`]), or on a recording scalar of its own that
+//! implements [`DualNum`] too, to obtain exact first and second derivatives. No derivative
+//! is ever written by hand.
 #![warn(missing_docs)]
 
 pub use num_dual;
@@ -11,8 +12,10 @@ pub use num_dual::DualNum;
 
 /// A real number, or a dual number carrying derivatives with respect to some inputs.
 ///
-/// Implemented for `f64` and for every `Copy` dual type of `num-dual` over `f64`
-/// (`DualSVec64<N>`, `HyperDualSVec64<M, N>`, `Dual64`, ...).
+/// Implemented for `f64`, for every `Copy` dual type of `num-dual` over `f64`
+/// (`DualSVec64<N>`, `HyperDualSVec64<M, N>`, `Dual64`, ...) and for any other
+/// `DualNum<f64>` type that is `Copy + Send + Sync` (such as the optimal-control layer's
+/// tape-recording scalar).
 pub trait Scalar: DualNum<Primitive = f64> + Copy + Send + Sync + 'static {
     /// The real part (the value without derivatives).
     #[inline]
