@@ -205,3 +205,62 @@ impl SquatIocStudy {
         self.upper_level().validate()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<SquatIocStudy, String> {
+        let s: SquatIocStudy = toml::from_str(text).map_err(|e| e.to_string())?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    const BASE: &str = r#"
+        study = "squat_to_stand_eq56.toml"
+        [truth]
+        weights = [0.1, 0.3, 0.2, 0.25, 0.15]
+        [upper]
+        budget = 10
+        seeds = [1]
+    "#;
+
+    #[test]
+    fn defaults_are_the_documented_ones() {
+        let s = parse(BASE).unwrap();
+        assert_eq!(s.truth.noise_deg, 0.5);
+        assert_eq!(s.truth.trials, 3);
+        assert_eq!(s.truth.rate_hz, 100.0);
+        assert_eq!(s.truth.cutoff_hz, 6.0);
+        assert_eq!(s.lower.max_iterations, 200);
+        assert_eq!(s.lower.start, LowerStart::Nearest);
+    }
+
+    #[test]
+    fn bad_values_name_their_key() {
+        for (from, to, key) in [
+            (
+                "weights = [0.1, 0.3, 0.2, 0.25, 0.15]",
+                "weights = [0.5, 0.6]",
+                "truth.weights",
+            ),
+            (
+                "weights = [0.1, 0.3, 0.2, 0.25, 0.15]",
+                "weights = [1.0]",
+                "truth.weights",
+            ),
+            ("[upper]", "[upper]\noptimiser = \"bayes\"", "optimiser"),
+            ("budget = 10", "budget = 0", "upper.budget"),
+            ("[truth]", "[truth]\nnoise_deg = -1.0", "truth.noise_deg"),
+            ("[truth]", "[truth]\ntrials = 0", "truth.trials"),
+            (
+                "[upper]",
+                "[lower]\nmax_seconds = 0.0\n[upper]",
+                "lower.max_seconds",
+            ),
+        ] {
+            let e = parse(&BASE.replace(from, to)).unwrap_err();
+            assert!(e.contains(key), "{key}: {e}");
+        }
+    }
+}
