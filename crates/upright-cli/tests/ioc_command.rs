@@ -20,6 +20,16 @@ fn temp(name: &str) -> PathBuf {
     d
 }
 
+/// The `weights` array of a summary.
+fn weights(summary: &serde_json::Value) -> Vec<f64> {
+    summary["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
 fn lines(p: &Path) -> usize {
     std::fs::read_to_string(p).unwrap().lines().count()
 }
@@ -44,12 +54,7 @@ fn one_seed_writes_summary_and_history_and_restarts() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["evaluations"], 14);
-    let w: Vec<f64> = s["weights"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let w = weights(&s);
     assert_eq!(w.len(), 4);
     assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9);
     let e = s["weight_error"].as_f64().unwrap();
@@ -210,12 +215,7 @@ fn squat_to_stand_case_reports_weights_and_joint_rmse_and_restarts() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["evaluations"], 4);
-    let w: Vec<f64> = s["weights"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let w = weights(&s);
     assert_eq!(w.len(), 5, "one weight per eq. 5.6 goal");
     assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9);
     assert!(s["weight_error"].as_f64().unwrap() > 0.0);

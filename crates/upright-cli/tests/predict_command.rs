@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{repo, upright};
+use common::{repo, upright, upright_ok};
 use std::path::{Path, PathBuf};
 
 fn temp(name: &str) -> PathBuf {
@@ -31,7 +31,7 @@ fn study_copy(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
 #[test]
 fn predict_writes_the_three_files_and_a_human_summary() {
     let out = temp("predict");
-    let o = upright(&[
+    let (_, stdout) = upright_ok(&[
         "predict",
         &repo("studies/sts_amputee_left.toml"),
         "--intervals",
@@ -40,12 +40,6 @@ fn predict_writes_the_three_files_and_a_human_summary() {
         out.to_str().unwrap(),
         "--quiet",
     ]);
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
     assert!(
         stdout.contains("optimal after")
             && stdout.contains("knee ext")
@@ -267,7 +261,7 @@ fn predict_runs_the_muscle_driven_squat_study() {
         return;
     }
     let out = temp("predict-squat");
-    let o = upright(&[
+    let (_, stdout) = upright_ok(&[
         "predict",
         &repo("studies/squat_to_stand_effort.toml"),
         "--intervals",
@@ -276,12 +270,6 @@ fn predict_runs_the_muscle_driven_squat_study() {
         out.to_str().unwrap(),
         "--quiet",
     ]);
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
     assert!(
         stdout.contains("optimal after") && stdout.contains("control_effort"),
         "{stdout}"

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{repo, temp, upright};
+use common::{repo, temp, upright, upright_ok};
 use std::path::Path;
 
 fn json(path: &Path) -> serde_json::Value {
@@ -18,7 +18,7 @@ fn static_holds_the_compliant_squat_at_both_ends() {
     }
     for (posture, knee_deg) in [("start", -114.59155902616465), ("end", 0.0)] {
         let out = temp(&format!("static-{posture}"));
-        let o = upright(&[
+        let (_, stdout) = upright_ok(&[
             "static",
             &repo("studies/squat_to_stand_compliant.toml"),
             "--posture",
@@ -26,12 +26,6 @@ fn static_holds_the_compliant_squat_at_both_ends() {
             "--out",
             out.to_str().unwrap(),
         ]);
-        let stdout = String::from_utf8_lossy(&o.stdout);
-        assert!(
-            o.status.success(),
-            "{stdout}\n{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
         assert!(
             stdout.contains(&format!("{posture} posture"))
                 && stdout.contains("optimal")

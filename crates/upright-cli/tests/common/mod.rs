@@ -12,6 +12,19 @@ pub fn upright(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// Runs the `upright` binary with `args`, asserts that it succeeded (showing its stdout
+/// and stderr otherwise) and returns the output with its stdout as text.
+pub fn upright_ok(args: &[&str]) -> (std::process::Output, String) {
+    let o = upright(args);
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    (o, stdout)
+}
+
 /// A path of the repository, as a string.
 pub fn repo(path: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
