@@ -8,6 +8,7 @@
 //! that was killed restarts from the history files in the output folder and repeats no
 //! lower-level solve.
 
+use crate::ioc_identifiability::{self, Probe};
 use crate::CliError;
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -45,6 +46,13 @@ pub struct IocArgs {
     /// Print no progress lines.
     #[arg(long)]
     quiet: bool,
+    /// Search nothing: measure how much the prediction at the true weights sees each
+    /// direction of weight space (`identifiability.json`), by central differences.
+    #[arg(long)]
+    identifiability: bool,
+    /// The central-difference step in weight space for `--identifiability`.
+    #[arg(long, default_value_t = 0.02)]
+    step: f64,
 }
 
 /// The optimiser names of the command line.
@@ -233,6 +241,17 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
                     .join(", ")
             );
         }
+        if args.identifiability {
+            let residual = |w: &[f64]| case.residual_deg(w);
+            let probe = Probe {
+                truth: &study.truth.weights,
+                names: case.goal_names(),
+                residual: &residual,
+                units: "deg",
+                noise: Some(case.noise_rms_deg()),
+            };
+            return identifiability(args, &probe);
+        }
         let extra = |r: &BilevelResult| -> Vec<(String, f64)> {
             let mut out = Vec::new();
             let sol = case.predict(&r.best_weights, None).ok();
@@ -266,6 +285,17 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
     let case = GeneralCase::new(study.truth_weights(), study.lower.intervals)
         .ok_or("the ground-truth solve of eq. 5.4 did not converge")?
         .with_start(study.lower.start);
+    if args.identifiability {
+        let residual = |w: &[f64]| case.residual(w);
+        let probe = Probe {
+            truth: &study.truth.weights,
+            names: (1..=4).map(|i| format!("w{i}")).collect(),
+            residual: &residual,
+            units: "fraction of each state's range",
+            noise: None,
+        };
+        return identifiability(args, &probe);
+    }
     run_case(
         args,
         &Case {
@@ -276,6 +306,14 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
             extra: &|_| Vec::new(),
         },
     )
+}
+
+/// `--identifiability` on either case, on every core.
+fn identifiability(args: &IocArgs, probe: &Probe<'_>) -> Result<ExitCode, CliError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = args.jobs.unwrap_or(cores);
+    ioc_identifiability::run(&args.out, args.step, jobs, args.quiet, probe)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The bilevel loop over the seeds of `c`, and every file it writes.

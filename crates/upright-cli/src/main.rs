@@ -6,6 +6,7 @@ mod bench_sts;
 mod equilibrium;
 mod example;
 mod ioc;
+mod ioc_identifiability;
 mod model;
 mod png;
 mod predict;

@@ -257,3 +257,86 @@ fn squat_truth_weights_must_match_the_lower_level_goals() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The singular values and directions of an `identifiability.json`.
+fn directions(dir: &Path) -> Vec<(f64, Vec<f64>)> {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("identifiability.json")).unwrap())
+            .unwrap();
+    v["directions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| (d["singular_value"].as_f64().unwrap(), weights(d)))
+        .collect()
+}
+
+#[test]
+fn identifiability_of_the_general_case_sees_every_direction() {
+    let out = temp("ident");
+    let o = out.to_string_lossy().into_owned();
+    let (_, text) = common::upright_ok(&["ioc", &study(), "--out", &o, "--identifiability"]);
+    assert!(text.contains("Singular value"), "{text}");
+    let d = directions(&out);
+    assert_eq!(d.len(), 3, "d - 1 directions for 4 weights");
+    for (k, (s, w)) in d.iter().enumerate() {
+        assert!(
+            w.iter().sum::<f64>().abs() < 1e-12,
+            "direction {k} leaves the simplex"
+        );
+        assert!((w.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!(*s > 0.05, "direction {k}: singular value {s}");
+    }
+    assert!(d.windows(2).all(|p| p[0].0 >= p[1].0), "most visible first");
+    // A step larger than the smallest weight (0.1) would leave the simplex.
+    let r = upright(&[
+        "ioc",
+        &study(),
+        "--out",
+        &o,
+        "--identifiability",
+        "--step",
+        "0.2",
+    ]);
+    assert!(!r.status.success());
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(e.contains("leaves the simplex") && e.contains("0.2"), "{e}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Joint angles alone see two of the four directions of the eq.-5.6 weights: the
+/// activation and tendon-force goals trade against each other almost invisibly.
+#[test]
+fn squat_joint_angles_leave_two_weight_directions_nearly_unseen() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    if !repo
+        .join("../shared/models/squatToStand_3dof9musc.osim")
+        .exists()
+    {
+        eprintln!("shared squat model not found; skipped");
+        return;
+    }
+    let out = temp("squat-ident");
+    let file = squat_study(&out);
+    let text = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("intervals = 6 ", "intervals = 8 ");
+    std::fs::write(&file, text).unwrap();
+    let o = out.join("run").to_string_lossy().into_owned();
+    let f = file.to_string_lossy().into_owned();
+    common::upright_ok(&["ioc", &f, "--out", &o, "--identifiability", "--quiet"]);
+    let d = directions(&out.join("run"));
+    assert_eq!(d.len(), 4);
+    assert!(
+        d[1].0 > 10.0 * d[2].0,
+        "singular values {:?}",
+        d.iter().map(|x| x.0).collect::<Vec<_>>()
+    );
+    // The least visible direction is mostly activations against tendon forces.
+    let w = &d[3].1;
+    assert!(
+        w[0] * w[1] < 0.0 && w[1].abs() > 0.6,
+        "least visible direction {w:?}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -125,6 +125,33 @@ impl GeneralCase {
             .sum::<f64>()
             / 3.0
     }
+
+    /// The prediction's difference from the target at `weights` (solved from the data),
+    /// for [`crate::identifiability`]: x1, x2, x3 at every grid point, each divided by the
+    /// target's range and by `√(3 n)`, so its norm is the RMS of the normalised states.
+    pub fn residual(&self, weights: &[f64]) -> Result<Vec<f64>, String> {
+        let [a, b, c, d] = weights else {
+            return Err(format!(
+                "the general case has 4 weights, got {}",
+                weights.len()
+            ));
+        };
+        let t = Self::transcription(self.intervals, [*a, *b, *c, *d])
+            .ok_or_else(|| format!("weights {weights:?} make no valid problem"))?;
+        let s = t
+            .solve(&self.data_guess, &self.solver)
+            .map_err(|e| e.to_string())?;
+        let tr = s
+            .trajectory()
+            .ok_or_else(|| format!("the solve ended {}", s.status))?;
+        let n = self.target.len().min(tr.states.len()).max(1);
+        let scale = 1.0 / (3.0 * n as f64).sqrt();
+        Ok((0..n)
+            .flat_map(|k| {
+                (0..3).map(move |j| (tr.states[k][j] - self.target[k][j]) / self.range[j] * scale)
+            })
+            .collect())
+    }
 }
 
 /// Relative weight error `‖ŵ - w‖₂ / ‖w‖₂` of the estimate `estimate` against the truth.

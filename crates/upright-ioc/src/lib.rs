@@ -11,6 +11,7 @@
 //! - Baselines on the same cube: particle swarm ([`pso`]) and a genetic algorithm ([`ga`]),
 //!   behind the same ask/tell interface ([`optimizer`]).
 //! - [`bilevel`]: the loop with parallel batches, warm starts, a CSV history and restart.
+//! - [`identifiability`]: how much a prediction sees each direction of weight space.
 //! - [`general`]: the seed's general case (eq. 5.4); [`study`]: its study file.
 //!
 //! Every run is reproducible for a seed: all random choices come from [`rng`].
@@ -23,6 +24,7 @@ pub mod design;
 pub mod ga;
 pub mod general;
 pub mod gp;
+pub mod identifiability;
 mod linalg;
 pub mod nelder_mead;
 pub mod optimizer;

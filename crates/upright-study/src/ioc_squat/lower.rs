@@ -196,6 +196,34 @@ impl SquatCase {
         )
     }
 
+    /// The prediction's joint angles at `weights` (solved from the study's first guess,
+    /// as the upper level does) minus the truth's own motion, in degrees, at every
+    /// normalised-time point of every joint, divided by `√(points · joints)` so that its
+    /// norm is the RMS over all of them; for [`upright_ioc::identifiability`].
+    pub fn residual_deg(&self, weights: &[f64]) -> Result<Vec<f64>, String> {
+        let s = self.predict(weights, None)?;
+        let tr = s
+            .trajectory()
+            .ok_or_else(|| format!("the solve ended {}", s.status))?;
+        let a = self.angles(tr);
+        let m = (a.len() * POINTS).max(1) as f64;
+        Ok(a.iter()
+            .zip(&self.clean)
+            .flat_map(|(p, c)| {
+                p.iter()
+                    .zip(c)
+                    .map(|(x, y)| (x - y).to_degrees() / m.sqrt())
+            })
+            .collect())
+    }
+
+    /// The RMS (degrees) over all joints and points of the measurements against the
+    /// truth's motion: the noise level in [`SquatCase::residual_deg`]'s units.
+    pub fn noise_rms_deg(&self) -> f64 {
+        let f = self.noise_floor_deg();
+        (f.iter().map(|v| v * v).sum::<f64>() / f.len().max(1) as f64).sqrt()
+    }
+
     /// The measurements' own RMSE (degrees) against the truth's motion: the noise floor.
     pub fn noise_floor_deg(&self) -> Vec<f64> {
         rms_per_coordinate(&self.measured.angles, &self.clean)
