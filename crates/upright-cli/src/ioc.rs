@@ -242,13 +242,13 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
             );
         }
         if args.identifiability {
-            let residual = |w: &[f64]| case.residual_deg(w);
+            let residual = |w: &[f64]| case.residual(w);
             let probe = Probe {
                 truth: &study.truth.weights,
                 names: case.goal_names(),
                 residual: &residual,
-                units: "deg",
-                noise: Some(case.noise_rms_deg()),
+                units: "RMS / range, loss-weighted over the compared signals",
+                noise: Some(case.residual_noise()),
             };
             return identifiability(args, &probe);
         }
@@ -267,6 +267,9 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
             }
             for (n, v) in names.iter().zip(vs_truth) {
                 out.push((format!("rmse_truth_{n}_deg"), v));
+            }
+            if let Some(v) = case.activation_rmse(tr) {
+                out.push(("rmse_truth_activations".to_string(), v));
             }
             out
         };

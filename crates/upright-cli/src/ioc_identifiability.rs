@@ -39,6 +39,10 @@ pub fn run(out: &Path, step: f64, jobs: usize, quiet: bool, p: &Probe<'_>) -> Re
     let text = report(&s, p);
     print!("{text}");
     println!("{} solves in {seconds:.1} s", 2 * (p.truth.len() - 1));
+    let recovered = recovered_errors(out, &s)?;
+    if !recovered.is_empty() {
+        print!("{}", recovered_table(&recovered, &s));
+    }
     let v = json!({
         "at": s.at,
         "step": s.step,
@@ -46,17 +50,111 @@ pub fn run(out: &Path, step: f64, jobs: usize, quiet: bool, p: &Probe<'_>) -> Re
         "units": p.units,
         "noise": p.noise,
         "indistinct_weight_error": p.noise.map(|n| s.indistinct_error(n)),
+        "indistinct_half_widths": p.noise.map(|n| s.indistinct_half_widths(n)),
         "directions": s.directions.iter().map(|d| json!({
             "weights": d.weights,
             "singular_value": d.singular_value,
             "indistinct_step": p.noise.map(|n| n / d.singular_value.max(f64::MIN_POSITIVE)),
         })).collect::<Vec<_>>(),
         "seconds": seconds,
+        "recovered": recovered.iter().map(|r| json!({
+            "seed": r.seed,
+            "weights": r.weights,
+            "weight_error": r.error,
+            "relative_error_along_directions": r.along,
+        })).collect::<Vec<_>>(),
     });
     let path = out.join("identifiability.json");
     std::fs::write(&path, serde_json::to_string_pretty(&v)?)
         .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(())
+}
+
+/// A recovered weight vector's error split along the directions.
+struct Recovered {
+    seed: u64,
+    weights: Vec<f64>,
+    /// `|ŵ - w| / |w|`.
+    error: f64,
+    /// `(ŵ - w)·v_k / |w|` for each direction `v_k`.
+    along: Vec<f64>,
+}
+
+/// The recovered weights of an `upright ioc` run already in `out` (its `summary.json`,
+/// one seed or every seed), each error split along the directions of `s`; none when
+/// there is no summary. A summary with other true weights is an error naming the file.
+fn recovered_errors(out: &Path, s: &Sensitivity) -> Result<Vec<Recovered>, CliError> {
+    let path = out.join("summary.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(Vec::new());
+    };
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let numbers = |x: &serde_json::Value| -> Option<Vec<f64>> {
+        x.as_array()?
+            .iter()
+            .map(serde_json::Value::as_f64)
+            .collect()
+    };
+    let truth =
+        numbers(&v["truth"]).ok_or_else(|| format!("{}: no `truth` array", path.display()))?;
+    if truth.len() != s.at.len() || truth.iter().zip(&s.at).any(|(a, b)| (a - b).abs() > 1e-12) {
+        return Err(format!(
+            "{}: its truth {truth:?} is not the study's {:?}; give another --out",
+            path.display(),
+            s.at
+        )
+        .into());
+    }
+    let runs: Vec<&serde_json::Value> = match v["seeds"].as_array() {
+        Some(a) => a.iter().collect(),
+        None => vec![&v],
+    };
+    let norm = s.at.iter().map(|x| x * x).sum::<f64>().sqrt();
+    runs.iter()
+        .map(|r| {
+            let w = numbers(&r["weights"])
+                .filter(|w| w.len() == s.at.len())
+                .ok_or_else(|| {
+                    format!("{}: a seed without {} weights", path.display(), s.at.len())
+                })?;
+            let diff: Vec<f64> = w.iter().zip(&s.at).map(|(a, b)| a - b).collect();
+            Ok(Recovered {
+                seed: r["seed"].as_u64().unwrap_or(0),
+                error: diff.iter().map(|x| x * x).sum::<f64>().sqrt() / norm,
+                along: s
+                    .directions
+                    .iter()
+                    .map(|d| d.weights.iter().zip(&diff).map(|(a, b)| a * b).sum::<f64>() / norm)
+                    .collect(),
+                weights: w,
+            })
+        })
+        .collect::<Result<_, String>>()
+        .map_err(CliError::from)
+}
+
+/// The recovered weights' errors along the directions, one row per seed.
+fn recovered_table(r: &[Recovered], s: &Sensitivity) -> String {
+    let k = s.directions.len();
+    let mut t = format!(
+        "\nError of the recovered weights (summary.json) along each direction, relative to |w| (the squares sum to e_r²):\n\n| Seed | e_r | {} |\n|---|---|{}\n",
+        (1..=k).map(|i| format!("direction {i}")).collect::<Vec<_>>().join(" | "),
+        "---|".repeat(k)
+    );
+    for x in r {
+        t += &format!(
+            "| {} | {:.3} | {} |\n",
+            x.seed,
+            x.error,
+            x.along
+                .iter()
+                .map(|v| format!("{v:+.3}"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+    }
+    t
 }
 
 /// The table: one row per direction, most visible first.
@@ -87,6 +185,10 @@ fn report(s: &Sensitivity, p: &Probe<'_>) -> String {
             p.units,
             100.0 * s.indistinct_error(n)
         );
+        t += "\nHow far each weight can move with the prediction within the noise:\n\n| Goal | True weight | ± |\n|---|---|---|\n";
+        for ((name, w), h) in p.names.iter().zip(p.truth).zip(s.indistinct_half_widths(n)) {
+            t += &format!("| {name} | {w} | {h:.3} |\n");
+        }
     }
     t
 }

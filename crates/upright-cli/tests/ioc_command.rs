@@ -173,6 +173,17 @@ fn a_misspelt_key_names_the_key_and_the_file() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// Whether the shared squat model is beside the checkout (it says so when not).
+fn squat_model_present() -> bool {
+    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/models/squatToStand_3dof9musc.osim");
+    let present = model.exists();
+    if !present {
+        eprintln!("shared squat model {} not found; skipped", model.display());
+    }
+    present
+}
+
 /// A squat-to-stand IOC study on a coarse mesh and a tiny budget, next to the repository's
 /// eq.-5.6 study.
 fn squat_study(dir: &Path) -> PathBuf {
@@ -194,12 +205,7 @@ fn squat_study(dir: &Path) -> PathBuf {
 
 #[test]
 fn squat_to_stand_case_reports_weights_and_joint_rmse_and_restarts() {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    if !repo
-        .join("../shared/models/squatToStand_3dof9musc.osim")
-        .exists()
-    {
-        eprintln!("shared squat model not found; skipped");
+    if !squat_model_present() {
         return;
     }
     let out = temp("squat");
@@ -233,11 +239,7 @@ fn squat_to_stand_case_reports_weights_and_joint_rmse_and_restarts() {
 
 #[test]
 fn squat_truth_weights_must_match_the_lower_level_goals() {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    if !repo
-        .join("../shared/models/squatToStand_3dof9musc.osim")
-        .exists()
-    {
+    if !squat_model_present() {
         return;
     }
     let out = temp("squat-bad");
@@ -288,6 +290,37 @@ fn identifiability_of_the_general_case_sees_every_direction() {
         assert!(*s > 0.05, "direction {k}: singular value {s}");
     }
     assert!(d.windows(2).all(|p| p[0].0 >= p[1].0), "most visible first");
+    // After a search in the same folder, the recovered weights' error is split along the
+    // directions; the directions are an orthonormal basis of the simplex's tangent space,
+    // so the squares of the parts sum to e_r².
+    common::upright_ok(&[
+        "ioc",
+        &study(),
+        "--out",
+        &o,
+        "--seed",
+        "1",
+        "--budget",
+        "12",
+        "--quiet",
+    ]);
+    let (_, text) = common::upright_ok(&["ioc", &study(), "--out", &o, "--identifiability"]);
+    assert!(text.contains("Error of the recovered weights"), "{text}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("identifiability.json")).unwrap())
+            .unwrap();
+    let r = &v["recovered"][0];
+    let e = r["weight_error"].as_f64().unwrap();
+    let parts: f64 = r["relative_error_along_directions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap().powi(2))
+        .sum();
+    assert!(
+        e > 0.0 && (parts.sqrt() - e).abs() < 1e-9 * e.max(1.0),
+        "e_r {e}, parts {parts}"
+    );
     // A step larger than the smallest weight (0.1) would leave the simplex.
     let r = upright(&[
         "ioc",
@@ -308,12 +341,7 @@ fn identifiability_of_the_general_case_sees_every_direction() {
 /// activation and tendon-force goals trade against each other almost invisibly.
 #[test]
 fn squat_joint_angles_leave_two_weight_directions_nearly_unseen() {
-    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    if !repo
-        .join("../shared/models/squatToStand_3dof9musc.osim")
-        .exists()
-    {
-        eprintln!("shared squat model not found; skipped");
+    if !squat_model_present() {
         return;
     }
     let out = temp("squat-ident");
@@ -338,5 +366,66 @@ fn squat_joint_angles_leave_two_weight_directions_nearly_unseen() {
         w[0] * w[1] < 0.0 && w[1].abs() > 0.6,
         "least visible direction {w:?}"
     );
+    // With the activations in the loss (synthetic EMG), the third direction becomes
+    // visible against the noise: the step that moves the prediction by the noise shrinks.
+    let noise_step = |dir: &Path| -> Vec<f64> {
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("identifiability.json")).unwrap(),
+        )
+        .unwrap();
+        v["directions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d["indistinct_step"].as_f64().unwrap())
+            .collect()
+    };
+    let angles_only = noise_step(&out.join("run"));
+    let text = with_activations(&std::fs::read_to_string(&file).unwrap());
+    std::fs::write(&file, text).unwrap();
+    let o = out.join("emg").to_string_lossy().into_owned();
+    common::upright_ok(&["ioc", &f, "--out", &o, "--identifiability", "--quiet"]);
+    let with_emg = noise_step(&out.join("emg"));
+    assert!(
+        with_emg[2] < 0.5 * angles_only[2],
+        "steps indistinct from the noise: angles {angles_only:?}, with activations {with_emg:?}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The study text with the activations weighted 1 in the loss.
+fn with_activations(text: &str) -> String {
+    assert!(
+        text.contains("activations = 0.0 "),
+        "the squat IOC study has [loss] activations"
+    );
+    text.replace("activations = 0.0 ", "activations = 1.0 ")
+}
+
+#[test]
+fn squat_case_with_activations_in_the_loss_reports_their_error() {
+    if !squat_model_present() {
+        return;
+    }
+    let out = temp("squat-emg");
+    let file = squat_study(&out);
+    let text = with_activations(
+        &std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("intervals = 6 ", "intervals = 8 "),
+    );
+    std::fs::write(&file, text).unwrap();
+    let o = out.join("run").to_string_lossy().into_owned();
+    let f = file.to_string_lossy().into_owned();
+    common::upright_ok(&[
+        "ioc", &f, "--out", &o, "--seed", "1", "--budget", "3", "--quiet",
+    ]);
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("run").join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(s["evaluations"], 3);
+    let a = s["rmse_truth_activations"].as_f64().unwrap();
+    assert!(a.is_finite() && a > 0.0 && a < 0.5, "activation RMSE {a}");
     let _ = std::fs::remove_dir_all(&out);
 }

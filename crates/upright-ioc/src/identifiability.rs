@@ -125,6 +125,24 @@ impl Sensitivity {
         noise / s / norm(&self.at)
     }
 
+    /// For each weight, how far it can move with the prediction staying within `noise`
+    /// along every direction: `√(Σ_k (noise / s_k · v_k,i)²)`, the half-width of the box
+    /// around the ellipsoid `|J Δ| ≤ noise` in that weight (at most 1, the simplex's extent).
+    pub fn indistinct_half_widths(&self, noise: f64) -> Vec<f64> {
+        (0..self.at.len())
+            .map(|i| {
+                self.directions
+                    .iter()
+                    .map(|d| {
+                        (noise / d.singular_value.max(f64::MIN_POSITIVE) * d.weights[i]).powi(2)
+                    })
+                    .sum::<f64>()
+                    .sqrt()
+                    .min(1.0)
+            })
+            .collect()
+    }
+
     /// The expected relative weight error of a least-squares fit to data with white
     /// noise of RMS `noise` on every residual entry, `m` entries in all (the linearised
     /// covariance `σ² (JᵀJ)⁻¹` with `|r|² = Σ r_i² / m`): `σ √(Σ_k 1 / (m s_k²)) / |w|`.
@@ -317,6 +335,11 @@ mod tests {
         assert!((dot.abs() - 1.0).abs() < 1e-12);
         let norm_w = (0.09f64 + 0.09 + 0.16).sqrt();
         assert!((s.indistinct_error(0.1) - 0.1 / 0.5 / norm_w).abs() < 1e-12);
+        // Along u only w1 and w2 move (0.1 / 3 · 1/√2 each); along v every weight moves.
+        let h = s.indistinct_half_widths(0.1);
+        let (a, b) = (0.1 / 3.0 / 2f64.sqrt(), 0.1 / 0.5 / 6f64.sqrt());
+        assert!((h[0] - (a * a + b * b).sqrt()).abs() < 1e-12, "{h:?}");
+        assert!((h[2] - 2.0 * b).abs() < 1e-12, "{h:?}");
     }
 
     #[test]

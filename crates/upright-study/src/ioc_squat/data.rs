@@ -94,21 +94,59 @@ pub fn record(
     u: &[Vec<f64>],
     r: &Recording,
 ) -> Result<Measured, String> {
-    let (t0, t1) = (times[0], times[times.len() - 1]);
+    let span = (times[0], times[times.len() - 1]);
+    let angles = record_signals(
+        names,
+        span,
+        &|t| sample(times, q, u, t).0,
+        Noise {
+            sd: r.noise,
+            seed: r.seed,
+            degrees: true,
+        },
+        r,
+    )?;
+    Ok(Measured {
+        names: names.to_vec(),
+        angles,
+    })
+}
+
+/// The white noise of a recording.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Standard deviation, in the signal's units.
+    pub sd: f64,
+    /// Seed of its random stream.
+    pub seed: u64,
+    /// Whether the signal is an angle (sampled in radians, recorded in degrees).
+    pub degrees: bool,
+}
+
+/// Any signals of a motion over `span` (`clean(t)` gives their noise-free values at time
+/// `t`, held before and after the span) recorded at `r`'s rate with `r.rest_s` still at
+/// each end and `r.trials` trials, each with its own white `noise`, then processed by the
+/// seed's pipeline and averaged: `[signal][point]` in normalised time, in the signal's
+/// units (radians for angles).
+pub fn record_signals(
+    names: &[String],
+    span: (f64, f64),
+    clean: &dyn Fn(f64) -> Vec<f64>,
+    noise: Noise,
+    r: &Recording,
+) -> Result<Vec<Vec<f64>>, String> {
+    let (t0, t1) = span;
     let n = (((t1 - t0) + 2.0 * r.rest_s) * r.rate_hz).round() as usize + 1;
     let stamps: Vec<f64> = (0..n).map(|i| i as f64 / r.rate_hz).collect();
-    let clean: Vec<Vec<f64>> = stamps
-        .iter()
-        .map(|&s| sample(times, q, u, t0 - r.rest_s + s).0)
-        .collect();
-    let mut rng = Rng::new(r.seed);
+    let rows: Vec<Vec<f64>> = stamps.iter().map(|&s| clean(t0 - r.rest_s + s)).collect();
+    let unit = |v: f64| if noise.degrees { v.to_degrees() } else { v };
+    let mut rng = Rng::new(noise.seed);
     let mut tables = Vec::with_capacity(r.trials);
     for k in 0..r.trials {
         let columns: Vec<Vec<f64>> = (0..names.len())
             .map(|j| {
-                clean
-                    .iter()
-                    .map(|row| (row[j] + r.noise * rng.normal()).to_degrees())
+                rows.iter()
+                    .map(|row| unit(row[j] + noise.sd * rng.normal()))
                     .collect()
             })
             .collect();
@@ -118,7 +156,7 @@ pub fn record(
                 names: names.to_vec(),
                 time: stamps.clone(),
                 columns,
-                in_degrees: Some(true),
+                in_degrees: Some(noise.degrees),
             },
         ));
     }
@@ -128,19 +166,53 @@ pub fn record(
     let settings = ProcessSettings {
         cutoff_hz: r.cutoff_hz,
         points: r.points,
-        degrees: Some(true),
+        degrees: Some(noise.degrees),
         cut: Some((r.rest_s, r.rest_s + (t1 - t0))),
         ..ProcessSettings::default()
     };
     let (_, summary) = process_trials(&tables, &settings)?;
-    Ok(Measured {
-        names: names.to_vec(),
-        angles: summary
-            .mean
-            .iter()
-            .map(|c| c.iter().map(|v| v.to_radians()).collect())
-            .collect(),
-    })
+    Ok(summary
+        .mean
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|&v| if noise.degrees { v.to_radians() } else { v })
+                .collect()
+        })
+        .collect())
+}
+
+/// Values at time `t` by linear interpolation between the rows of `times` (held outside
+/// the span): `values[row][signal]`.
+pub fn sample_linear(times: &[f64], values: &[Vec<f64>], t: f64) -> Vec<f64> {
+    let n = times.len();
+    if t <= times[0] {
+        return values[0].clone();
+    }
+    if t >= times[n - 1] {
+        return values[n - 1].clone();
+    }
+    let k = times.partition_point(|&x| x <= t).clamp(1, n - 1) - 1;
+    let s = (t - times[k]) / (times[k + 1] - times[k]);
+    values[k]
+        .iter()
+        .zip(&values[k + 1])
+        .map(|(a, b)| a + s * (b - a))
+        .collect()
+}
+
+/// Linearly interpolated signals in normalised time, `[signal][point]` from the first row
+/// (0 %) to the last (100 %).
+pub fn normalised_linear(times: &[f64], values: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
+    let (t0, t1) = (times[0], times[times.len() - 1]);
+    let mut out = vec![Vec::with_capacity(points); values[0].len()];
+    for p in 0..points {
+        let t = t0 + (t1 - t0) * p as f64 / (points - 1) as f64;
+        for (o, x) in out.iter_mut().zip(sample_linear(times, values, t)) {
+            o.push(x);
+        }
+    }
+    out
 }
 
 /// Root-mean-square difference per coordinate between `a` and `b` (`[coordinate][point]`).
@@ -205,5 +277,56 @@ mod tests {
         assert_eq!(a, b);
         let rms = rms_per_coordinate(&a.angles, &pred);
         assert!(rms[0] > 1e-5 && rms[0] < 1e-2, "rms {}", rms[0]);
+    }
+
+    #[test]
+    fn linear_signals_are_recorded_in_their_own_units() {
+        // An activation-like rise from 0.1 to 0.6 over 1 s, sampled on a coarse grid.
+        let times: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
+        let pi = std::f64::consts::PI;
+        let a: Vec<Vec<f64>> = times
+            .iter()
+            .map(|&t| vec![0.35 - 0.25 * (pi * t).cos()])
+            .collect();
+        assert_eq!(
+            sample_linear(&times, &a, 0.025)[0],
+            0.5 * (a[0][0] + a[1][0])
+        );
+        let r = Recording {
+            noise: 0.0,
+            seed: 1,
+            trials: 2,
+            rate_hz: 100.0,
+            rest_s: 0.3,
+            cutoff_hz: 6.0,
+            points: 51,
+        };
+        let quiet = Noise {
+            sd: 0.0,
+            seed: 7,
+            degrees: false,
+        };
+        let rec = |noise: Noise| {
+            record_signals(
+                &["a".into()],
+                (0.0, 1.0),
+                &|t| sample_linear(&times, &a, t),
+                noise,
+                &r,
+            )
+            .unwrap()
+        };
+        let m = rec(quiet);
+        let want = normalised_linear(&times, &a, 51);
+        let rms = rms_per_coordinate(&m, &want);
+        assert!(rms[0] < 2e-3, "rms {}", rms[0]);
+        assert!(
+            (m[0][0] - 0.1).abs() < 5e-3 && (m[0][50] - 0.6).abs() < 5e-3,
+            "{:?}",
+            m[0]
+        );
+        let n = rec(Noise { sd: 0.05, ..quiet });
+        let rms = rms_per_coordinate(&n, &want);
+        assert!(rms[0] > 1e-3 && rms[0] < 0.05, "rms {}", rms[0]);
     }
 }

@@ -1,12 +1,18 @@
 //! The lower level of the squat-to-stand IOC: one eq.-5.6 prediction per weight vector,
-//! scored against the measured joint angles.
+//! scored against the measured signals.
 //!
-//! The loss (the seed's eq. 5.8 as implemented here, in the form of its eq. 5.3): the
-//! mean over the joint angles of the root-mean-square difference between prediction and
-//! measurement over normalised time (101 points from the motion's start to its end),
-//! each divided by the measured angle's range.
+//! The loss (the seed's eq. 5.8 as implemented here, in the form of its eq. 5.3): for
+//! each signal group, the mean over its signals of the root-mean-square difference
+//! between prediction and measurement over normalised time (101 points from the motion's
+//! start to its end), each divided by the measured signal's range; then the mean of the
+//! groups weighted by the study's `[loss]` weights. The groups are the joint angles (the
+//! seed's loss) and, when weighted, the muscle activations against synthetic EMG
+//! envelopes.
 
-use super::data::{normalised, record, rms_per_coordinate, Measured, Recording};
+use super::data::{
+    normalised, normalised_linear, record, record_signals, rms_per_coordinate, sample_linear,
+    Noise, Recording,
+};
 use super::study::SquatIocStudy;
 use crate::muscle_driven::{MuscleDriven, MuscleTask};
 use crate::muscle_predict::prepare_muscle;
@@ -21,25 +27,126 @@ use upright_ocp::{
 /// Points of normalised time the loss compares.
 pub const POINTS: usize = 101;
 
-/// The squat-to-stand lower level with its synthetic measurements.
+/// The eq.-5.6 prediction for any weights.
 #[derive(Debug, Clone)]
-pub struct SquatCase {
+struct Predictor {
     functions: MuscleDriven,
     task: MuscleTask,
     transcription: TranscriptionSettings,
     solver: SolverSettings,
     guess: Trajectory,
-    start: LowerStart,
     /// Goal names and scales, in weight order.
     goals: Vec<(String, f64)>,
+    /// Coordinates of the model.
+    ndof: usize,
+}
+
+impl Predictor {
+    fn predict(&self, weights: &[f64], warm: Option<&NlpStart>) -> Result<Solution, String> {
+        let mut task = self.task.clone();
+        task.goal_factors = weights
+            .iter()
+            .zip(&self.goals)
+            .map(|(w, (_, s))| w * s)
+            .collect();
+        let spec = self.functions.spec(&task);
+        let ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
+        let t = Transcription::new(ocp, self.transcription.clone()).map_err(|e| e.to_string())?;
+        match warm {
+            Some(w) => t.solve_from(w, &self.solver, None, 0.0),
+            None => t.solve(&self.guess, &self.solver),
+        }
+        .map_err(|e| e.to_string())
+    }
+}
+
+/// The signals a loss group compares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// Joint angles (rad).
+    Angles,
+    /// Muscle activations (0-1).
+    Activations,
+}
+
+/// One group of measured signals in normalised time: `[signal][point]`.
+#[derive(Debug, Clone)]
+struct Group {
+    kind: Kind,
+    names: Vec<String>,
+    /// The processed measurements (noise included).
+    measured: Vec<Vec<f64>>,
+    /// The truth's own signals (no noise, no processing).
+    clean: Vec<Vec<f64>>,
+    /// Each measured signal's range.
+    range: Vec<f64>,
+    /// The group's share of the loss (the `[loss]` weights divided by their sum).
+    share: f64,
+}
+
+impl Group {
+    /// The range of an angle is its own; activations share the largest range of the
+    /// muscles, so that a muscle that hardly varies does not weigh as much as one that
+    /// drives the motion.
+    fn new(
+        kind: Kind,
+        names: Vec<String>,
+        measured: Vec<Vec<f64>>,
+        clean: Vec<Vec<f64>>,
+        share: f64,
+    ) -> Self {
+        let mut range: Vec<f64> = measured
+            .iter()
+            .map(|c| {
+                let (lo, hi) = c
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                        (a.min(v), b.max(v))
+                    });
+                (hi - lo).max(1e-9)
+            })
+            .collect();
+        if kind == Kind::Activations {
+            let widest = range.iter().copied().fold(1e-9, f64::max);
+            range.iter_mut().for_each(|r| *r = widest);
+        }
+        Self {
+            kind,
+            names,
+            measured,
+            clean,
+            range,
+            share,
+        }
+    }
+
+    /// The mean over the group's signals of RMS / range between `a` and the measurements.
+    fn loss(&self, a: &[Vec<f64>]) -> f64 {
+        let rms = rms_per_coordinate(a, &self.measured);
+        rms.iter().zip(&self.range).map(|(r, w)| r / w).sum::<f64>() / rms.len().max(1) as f64
+    }
+
+    /// `a - reference` per signal and point, divided by the range and scaled so that the
+    /// squared norm is the group's share of the mean squared normalised difference.
+    fn residual(&self, a: &[Vec<f64>], reference: &[Vec<f64>]) -> Vec<f64> {
+        let scale = (self.share / (self.names.len() * POINTS).max(1) as f64).sqrt();
+        a.iter()
+            .zip(reference)
+            .zip(&self.range)
+            .flat_map(|((p, c), r)| p.iter().zip(c).map(move |(x, y)| (x - y) / r * scale))
+            .collect()
+    }
+}
+
+/// The squat-to-stand lower level with its synthetic measurements.
+#[derive(Debug, Clone)]
+pub struct SquatCase {
+    predictor: Predictor,
+    start: LowerStart,
     /// The weights that made the measurements.
     truth: Vec<f64>,
-    /// The processed measurements (noise included).
-    measured: Measured,
-    /// The truth's own motion in normalised time (no noise, no processing).
-    clean: Vec<Vec<f64>>,
-    /// Each measured angle's range (rad).
-    range: Vec<f64>,
+    /// The measured signal groups: the angles first, then the activations if compared.
+    groups: Vec<Group>,
 }
 
 /// The coordinates and speeds of a trajectory's rows.
@@ -47,6 +154,14 @@ fn coordinates(t: &Trajectory, n: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let q = t.states.iter().map(|x| x[..n].to_vec()).collect();
     let u = t.states.iter().map(|x| x[n..2 * n].to_vec()).collect();
     (q, u)
+}
+
+/// The activations of a trajectory's rows (after the coordinates and speeds).
+fn activations(t: &Trajectory, n: usize, muscles: usize) -> Vec<Vec<f64>> {
+    t.states
+        .iter()
+        .map(|x| x[2 * n..2 * n + muscles].to_vec())
+        .collect()
 }
 
 impl SquatCase {
@@ -77,28 +192,21 @@ impl SquatCase {
         let mut solver = p.settings.clone();
         solver.max_iterations = s.lower.max_iterations;
         solver.max_wall_seconds = s.lower.max_seconds;
-        let goals = study
-            .goals
-            .iter()
-            .map(|g| (g.name().to_string(), g.scale()))
-            .collect();
-        let mut case = Self {
+        let n = p.model.ndof();
+        let predictor = Predictor {
             functions: p.functions.clone(),
             task: p.task.clone(),
             transcription: ts,
             solver,
             guess: p.guess.clone(),
-            start: s.lower.start,
-            goals,
-            truth: s.truth.weights.clone(),
-            measured: Measured {
-                names: Vec::new(),
-                angles: Vec::new(),
-            },
-            clean: Vec::new(),
-            range: Vec::new(),
+            goals: study
+                .goals
+                .iter()
+                .map(|g| (g.name().to_string(), g.scale()))
+                .collect(),
+            ndof: n,
         };
-        let sol = case
+        let sol = predictor
             .predict(&s.truth.weights, None)
             .map_err(|e| format!("{file}: ground truth: {e}"))?;
         let tr = sol.trajectory().ok_or_else(|| {
@@ -107,7 +215,6 @@ impl SquatCase {
                 s.truth.weights, sol.status
             )
         })?;
-        let n = p.model.ndof();
         let (q, u) = coordinates(tr, n);
         let names: Vec<String> = p.model.dof_names().iter().map(|s| s.to_string()).collect();
         let t = &s.truth;
@@ -120,23 +227,47 @@ impl SquatCase {
             cutoff_hz: t.cutoff_hz,
             points: POINTS,
         };
-        case.measured =
-            record(&names, &tr.times, &q, &u, &r).map_err(|e| format!("{file}: {e}"))?;
-        case.clean = normalised(&tr.times, &q, &u, POINTS);
-        case.range = case
-            .measured
-            .angles
-            .iter()
-            .map(|c| {
-                let (lo, hi) = c
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                        (a.min(v), b.max(v))
-                    });
-                (hi - lo).max(1e-9)
-            })
-            .collect();
-        Ok(case)
+        let total = s.loss.angles + s.loss.activations;
+        let measured = record(&names, &tr.times, &q, &u, &r).map_err(|e| format!("{file}: {e}"))?;
+        let mut groups = vec![Group::new(
+            Kind::Angles,
+            names,
+            measured.angles,
+            normalised(&tr.times, &q, &u, POINTS),
+            s.loss.angles / total,
+        )];
+        if s.loss.activations > 0.0 {
+            let muscles: Vec<String> = p.model.muscles.iter().map(|m| m.name.clone()).collect();
+            let a = activations(tr, n, muscles.len());
+            // The EMG noise has its own random stream, apart from the angles'.
+            let noise = Noise {
+                sd: t.activation_noise,
+                seed: t.noise_seed.wrapping_add(0x9e37_79b9),
+                degrees: false,
+            };
+            let span = (tr.times[0], tr.times[tr.times.len() - 1]);
+            let emg = record_signals(
+                &muscles,
+                span,
+                &|x| sample_linear(&tr.times, &a, x),
+                noise,
+                &r,
+            )
+            .map_err(|e| format!("{file}: EMG: {e}"))?;
+            groups.push(Group::new(
+                Kind::Activations,
+                muscles,
+                emg,
+                normalised_linear(&tr.times, &a, POINTS),
+                s.loss.activations / total,
+            ));
+        }
+        Ok(Self {
+            predictor,
+            start: s.lower.start,
+            truth: s.truth.weights.clone(),
+            groups,
+        })
     }
 
     /// The weights that made the measurements.
@@ -146,87 +277,114 @@ impl SquatCase {
 
     /// The goal names, in weight order.
     pub fn goal_names(&self) -> Vec<String> {
-        self.goals.iter().map(|(n, _)| n.clone()).collect()
+        self.predictor
+            .goals
+            .iter()
+            .map(|(n, _)| n.clone())
+            .collect()
     }
 
     /// The coordinate names, in angle order.
     pub fn coordinate_names(&self) -> &[String] {
-        &self.measured.names
+        &self.groups[0].names
+    }
+
+    /// Whether the loss compares the activations too.
+    pub fn compares_activations(&self) -> bool {
+        self.groups.iter().any(|g| g.kind == Kind::Activations)
     }
 
     /// Solves the lower level with `weights` from `warm` (primal and dual) or from the
     /// study's first guess.
     pub fn predict(&self, weights: &[f64], warm: Option<&NlpStart>) -> Result<Solution, String> {
-        let mut task = self.task.clone();
-        task.goal_factors = weights
-            .iter()
-            .zip(&self.goals)
-            .map(|(w, (_, s))| w * s)
-            .collect();
-        let spec = self.functions.spec(&task);
-        let ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
-        let t = Transcription::new(ocp, self.transcription.clone()).map_err(|e| e.to_string())?;
-        match warm {
-            Some(w) => t.solve_from(w, &self.solver, None, 0.0),
-            None => t.solve(&self.guess, &self.solver),
+        self.predictor.predict(weights, warm)
+    }
+
+    /// A trajectory's signals of `kind` in normalised time.
+    fn signals(&self, kind: Kind, tr: &Trajectory) -> Vec<Vec<f64>> {
+        let n = self.predictor.ndof;
+        match kind {
+            Kind::Angles => {
+                let (q, u) = coordinates(tr, n);
+                normalised(&tr.times, &q, &u, POINTS)
+            }
+            Kind::Activations => {
+                let m = self
+                    .groups
+                    .iter()
+                    .find(|g| g.kind == kind)
+                    .map_or(0, |g| g.names.len());
+                normalised_linear(&tr.times, &activations(tr, n, m), POINTS)
+            }
         }
-        .map_err(|e| e.to_string())
     }
 
     /// A trajectory's joint angles in normalised time.
     pub fn angles(&self, tr: &Trajectory) -> Vec<Vec<f64>> {
-        let (q, u) = coordinates(tr, self.measured.names.len());
-        normalised(&tr.times, &q, &u, POINTS)
+        self.signals(Kind::Angles, tr)
     }
 
     /// The upper-level loss of a trajectory.
     pub fn loss(&self, tr: &Trajectory) -> f64 {
-        let rms = rms_per_coordinate(&self.angles(tr), &self.measured.angles);
-        rms.iter().zip(&self.range).map(|(r, w)| r / w).sum::<f64>() / rms.len().max(1) as f64
+        self.groups
+            .iter()
+            .map(|g| g.share * g.loss(&self.signals(g.kind, tr)))
+            .sum()
     }
 
     /// Joint-angle RMSE (degrees) of a trajectory against the measurements and against
     /// the truth's own motion.
     pub fn rmse_deg(&self, tr: &Trajectory) -> (Vec<f64>, Vec<f64>) {
+        let g = &self.groups[0];
         let a = self.angles(tr);
         let deg = |v: Vec<f64>| v.into_iter().map(f64::to_degrees).collect();
         (
-            deg(rms_per_coordinate(&a, &self.measured.angles)),
-            deg(rms_per_coordinate(&a, &self.clean)),
+            deg(rms_per_coordinate(&a, &g.measured)),
+            deg(rms_per_coordinate(&a, &g.clean)),
         )
     }
 
-    /// The prediction's joint angles at `weights` (solved from the study's first guess,
-    /// as the upper level does) minus the truth's own motion, in degrees, at every
-    /// normalised-time point of every joint, divided by `√(points · joints)` so that its
-    /// norm is the RMS over all of them; for [`upright_ioc::identifiability`].
-    pub fn residual_deg(&self, weights: &[f64]) -> Result<Vec<f64>, String> {
+    /// The RMS over the muscles of a trajectory's activations against the truth's own
+    /// (noise-free) activations, if the loss compares activations.
+    pub fn activation_rmse(&self, tr: &Trajectory) -> Option<f64> {
+        let g = self.groups.iter().find(|g| g.kind == Kind::Activations)?;
+        let r = rms_per_coordinate(&self.signals(g.kind, tr), &g.clean);
+        Some((r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt())
+    }
+
+    /// The prediction at `weights` (solved from the study's first guess, as the upper
+    /// level does) minus the truth's own signals, every signal and point of every
+    /// compared group divided by its range and scaled so that the squared norm is the
+    /// loss-weighted mean of the squared normalised differences; for
+    /// [`upright_ioc::identifiability`].
+    pub fn residual(&self, weights: &[f64]) -> Result<Vec<f64>, String> {
         let s = self.predict(weights, None)?;
         let tr = s
             .trajectory()
             .ok_or_else(|| format!("the solve ended {}", s.status))?;
-        let a = self.angles(tr);
-        let m = (a.len() * POINTS).max(1) as f64;
-        Ok(a.iter()
-            .zip(&self.clean)
-            .flat_map(|(p, c)| {
-                p.iter()
-                    .zip(c)
-                    .map(|(x, y)| (x - y).to_degrees() / m.sqrt())
-            })
+        Ok(self
+            .groups
+            .iter()
+            .flat_map(|g| g.residual(&self.signals(g.kind, tr), &g.clean))
             .collect())
     }
 
-    /// The RMS (degrees) over all joints and points of the measurements against the
-    /// truth's motion: the noise level in [`SquatCase::residual_deg`]'s units.
-    pub fn noise_rms_deg(&self) -> f64 {
-        let f = self.noise_floor_deg();
-        (f.iter().map(|v| v * v).sum::<f64>() / f.len().max(1) as f64).sqrt()
+    /// The measurements' own difference from the truth in [`SquatCase::residual`]'s
+    /// units (its norm): the noise level the residual is read against.
+    pub fn residual_noise(&self) -> f64 {
+        self.groups
+            .iter()
+            .flat_map(|g| g.residual(&g.measured, &g.clean))
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt()
     }
 
-    /// The measurements' own RMSE (degrees) against the truth's motion: the noise floor.
+    /// The measurements' own joint-angle RMSE (degrees) against the truth's motion: the
+    /// noise floor.
     pub fn noise_floor_deg(&self) -> Vec<f64> {
-        rms_per_coordinate(&self.measured.angles, &self.clean)
+        let g = &self.groups[0];
+        rms_per_coordinate(&g.measured, &g.clean)
             .into_iter()
             .map(f64::to_degrees)
             .collect()
@@ -237,7 +395,7 @@ impl LowerLevel for SquatCase {
     type Warm = NlpStart;
 
     fn num_weights(&self) -> usize {
-        self.goals.len()
+        self.predictor.goals.len()
     }
 
     fn uses_warm_start(&self) -> bool {

@@ -21,6 +21,9 @@ pub struct SquatIocStudy {
     /// The lower level.
     #[serde(default)]
     pub lower: SquatLower,
+    /// What the upper-level loss compares.
+    #[serde(default)]
+    pub loss: SquatLoss,
     /// The upper level.
     pub upper: Upper,
     /// Bayesian-optimiser settings.
@@ -61,6 +64,42 @@ pub struct SquatTruth {
     /// Cut-off of the fourth-order zero-lag Butterworth low-pass (Hz).
     #[serde(default = "six")]
     pub cutoff_hz: f64,
+    /// Standard deviation of the white noise added to every activation sample of the
+    /// synthetic EMG envelopes (activation units, 0-1), recorded and processed like the
+    /// angles; used when `loss.activations > 0`.
+    #[serde(default = "two_hundredths")]
+    pub activation_noise: f64,
+}
+
+/// The signal groups of the upper-level loss and their weights: the loss is the weighted
+/// mean of each group's mean over its signals of RMS / range.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SquatLoss {
+    /// Weight of the joint angles (the seed's eq. 5.8; default 1).
+    #[serde(default = "one_f64")]
+    pub angles: f64,
+    /// Weight of the muscle activations against synthetic EMG envelopes (default 0: not
+    /// compared).
+    #[serde(default)]
+    pub activations: f64,
+}
+
+impl Default for SquatLoss {
+    fn default() -> Self {
+        Self {
+            angles: 1.0,
+            activations: 0.0,
+        }
+    }
+}
+
+fn one_f64() -> f64 {
+    1.0
+}
+
+fn two_hundredths() -> f64 {
+    0.02
 }
 
 fn half() -> f64 {
@@ -188,6 +227,27 @@ impl SquatIocStudy {
                 t.cutoff_hz
             ));
         }
+        if !(t.activation_noise.is_finite() && t.activation_noise >= 0.0) {
+            return Err(format!(
+                "truth.activation_noise = {}: accepted a finite number >= 0 (activation units)",
+                t.activation_noise
+            ));
+        }
+        let l = &self.loss;
+        for (key, v) in [
+            ("loss.angles", l.angles),
+            ("loss.activations", l.activations),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{key} = {v}: accepted a finite number >= 0"));
+            }
+        }
+        if l.angles + l.activations <= 0.0 {
+            return Err(
+                "loss.angles and loss.activations are both 0: give at least one a weight > 0"
+                    .into(),
+            );
+        }
         if self.lower.max_iterations == 0 {
             return Err("lower.max_iterations = 0: at least 1".into());
         }
@@ -234,6 +294,9 @@ mod tests {
         assert_eq!(s.truth.cutoff_hz, 6.0);
         assert_eq!(s.lower.max_iterations, 200);
         assert_eq!(s.lower.start, LowerStart::Nearest);
+        assert_eq!(s.loss, SquatLoss::default());
+        assert_eq!((s.loss.angles, s.loss.activations), (1.0, 0.0));
+        assert_eq!(s.truth.activation_noise, 0.02);
     }
 
     #[test]
@@ -258,6 +321,17 @@ mod tests {
                 "[lower]\nmax_seconds = 0.0\n[upper]",
                 "lower.max_seconds",
             ),
+            (
+                "[truth]",
+                "[truth]\nactivation_noise = -0.1",
+                "truth.activation_noise",
+            ),
+            (
+                "[upper]",
+                "[loss]\nactivations = -1.0\n[upper]",
+                "loss.activations",
+            ),
+            ("[upper]", "[loss]\nangles = 0.0\n[upper]", "both 0"),
         ] {
             let e = parse(&BASE.replace(from, to)).unwrap_err();
             assert!(e.contains(key), "{key}: {e}");
