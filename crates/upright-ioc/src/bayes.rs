@@ -54,8 +54,16 @@ pub struct BayesOpt {
     hyper: Option<Hyper>,
     local_hyper: Option<Hyper>,
     region: Option<TrustRegion>,
+    /// The best value at which a trust region collapsed: the global phase runs until the
+    /// best value is below it.
+    collapsed_at: Option<f64>,
     proposals: usize,
+    canonical: Option<Canonical>,
 }
+
+/// A map of the cube onto itself that sends every point to the representative of the
+/// points equivalent to it (for the simplex: [`crate::simplex::canonical`]).
+pub type Canonical = fn(&[f64]) -> Vec<f64>;
 
 impl BayesOpt {
     /// A fresh optimiser in `dim` dimensions.
@@ -72,8 +80,20 @@ impl BayesOpt {
             hyper: None,
             local_hyper: None,
             region: None,
+            collapsed_at: None,
             proposals: 0,
+            canonical: None,
         }
+    }
+
+    /// The same optimiser for a function that takes equal values at the points `map`
+    /// identifies: the acquisition is scored at `map(x)` and proposals are returned as
+    /// `map(x)`. Without it, on a face of the cube that one point of the simplex stands
+    /// for, the GP sees fresh ground at every point of the face although the function is
+    /// known there, and the optimiser proposes that point again and again.
+    pub fn with_canonical(mut self, map: Canonical) -> Self {
+        self.canonical = Some(map);
+        self
     }
 
     /// Records an evaluation.
@@ -124,11 +144,19 @@ impl BayesOpt {
         let centre = self.x[best_all].clone();
         // The fitting neighbourhood [flo, fhi] (the unit cube in the global phase) and the
         // search box inside it.
+        if self.region.as_ref().is_some_and(TrustRegion::collapsed) {
+            self.collapsed_at = Some(self.y[best_all]);
+            self.region = None;
+        }
+        if self.collapsed_at.is_some_and(|c| self.y[best_all] < c) {
+            self.collapsed_at = None;
+        }
+        let global_until_better = self.collapsed_at.is_some();
         let local = self
             .settings
             .trust_region
             .clone()
-            .filter(|t| self.x.len() >= t.after);
+            .filter(|t| self.x.len() >= t.after && !global_until_better);
         let (flo, fhi, slo, shi, chosen) = match &local {
             None => {
                 let d = self.dim;
@@ -222,9 +250,16 @@ impl BayesOpt {
         } else {
             self.hyper = Some(gp.hyper.clone());
         }
+        let canonical = self.canonical;
+        let canon = |z: &[f64]| -> Vec<f64> {
+            match canonical {
+                Some(f) => scale(&f(&unscale(z))),
+                None => z.to_vec(),
+            }
+        };
         let best = ys.iter().copied().fold(f64::INFINITY, f64::min);
         while out.len() < q {
-            let mut p = self.maximise(&gp, best, &zlo, &zhi, &zc);
+            let mut p = canon(&self.maximise(&gp, best, &zlo, &zhi, &zc, &canon));
             if let Acquisition::ExpectedImprovementPlus { exploration_ratio } =
                 self.settings.acquisition
             {
@@ -232,7 +267,7 @@ impl BayesOpt {
                 let mut tries = 0;
                 while gp.predict(&p).1 < exploration_ratio * gp.noise_std() && tries < 3 {
                     match gp.with_noise_scaled(iteration) {
-                        Some(g) => p = self.maximise(&g, best, &zlo, &zhi, &zc),
+                        Some(g) => p = canon(&self.maximise(&g, best, &zlo, &zhi, &zc, &canon)),
                         None => break,
                     }
                     tries += 1;
@@ -254,7 +289,8 @@ impl BayesOpt {
     }
 
     /// The acquisition's best point in the box `[lo, hi]`, starting local searches from the
-    /// best random candidates and from `incumbent`.
+    /// best random candidates and from `incumbent`; the acquisition at `p` is scored at
+    /// `canon(p)`.
     fn maximise(
         &mut self,
         gp: &Gp,
@@ -262,6 +298,7 @@ impl BayesOpt {
         lo: &[f64],
         hi: &[f64],
         incumbent: &[f64],
+        canon: &dyn Fn(&[f64]) -> Vec<f64>,
     ) -> Vec<f64> {
         let acq = self.settings.acquisition;
         let d = self.dim;
@@ -270,7 +307,7 @@ impl BayesOpt {
                 let p: Vec<f64> = (0..d)
                     .map(|j| lo[j] + self.rng.uniform() * (hi[j] - lo[j]))
                     .collect();
-                let (m, s) = gp.predict(&p);
+                let (m, s) = gp.predict(&canon(&p));
                 (score(acq, m, s, best), p)
             })
             .collect();
@@ -287,7 +324,7 @@ impl BayesOpt {
         );
         for s in starts {
             let mut f = |p: &[f64]| {
-                let (m, sd) = gp.predict(p);
+                let (m, sd) = gp.predict(&canon(p));
                 score(acq, m, sd, best)
             };
             let (p, v) = minimize(&mut f, &s, lo, hi, 0.05, 40 * (d + 1));

@@ -63,17 +63,22 @@ pub struct OptimizerSettings {
 }
 
 impl OptimizerSettings {
-    /// The chosen optimiser in `dim` dimensions, seeded with `seed` (which replaces the
-    /// seed in its settings).
+    /// The chosen optimiser over the cube coordinates of `dim + 1` weights on the
+    /// simplex ([`crate::simplex`]), seeded with `seed` (which replaces the seed in its
+    /// settings). The Bayesian optimiser knows which cube points are one weight vector
+    /// ([`BayesOpt::with_canonical`]).
     pub fn build(&self, dim: usize, seed: u64) -> Box<dyn AskTell + Send> {
         match self.kind {
-            OptimizerKind::Bayes => Box::new(BayesOpt::new(
-                dim,
-                BayesSettings {
-                    seed,
-                    ..self.bayes.clone()
-                },
-            )),
+            OptimizerKind::Bayes => Box::new(
+                BayesOpt::new(
+                    dim,
+                    BayesSettings {
+                        seed,
+                        ..self.bayes.clone()
+                    },
+                )
+                .with_canonical(crate::simplex::canonical),
+            ),
             OptimizerKind::Pso => Box::new(Pso::new(dim, self.pso.clone(), seed)),
             OptimizerKind::Ga => Box::new(Ga::new(dim, self.ga.clone(), seed)),
         }

@@ -23,6 +23,18 @@ pub fn to_simplex(u: &[f64]) -> Vec<f64> {
     w
 }
 
+/// The representative of the cube points that [`to_simplex`] sends to the same weights
+/// (`from_simplex(to_simplex(u))`, without its rounding): `u` clamped to the cube, and
+/// from the first face `u_i = 1` on (weight `i` takes everything left) the later
+/// coordinates set to 0.
+pub fn canonical(u: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = u.iter().map(|x| x.clamp(0.0, 1.0)).collect();
+    if let Some(i) = out.iter().position(|&x| x >= 1.0) {
+        out[i + 1..].iter_mut().for_each(|x| *x = 0.0);
+    }
+    out
+}
+
 /// Cube coordinates of weights `w` (normalised to sum 1 first): the inverse of [`to_simplex`].
 pub fn from_simplex(w: &[f64]) -> Vec<f64> {
     let d = w.len();
@@ -46,6 +58,24 @@ pub fn from_simplex(w: &[f64]) -> Vec<f64> {
 mod tests {
     use super::*;
     use crate::rng::Rng;
+
+    #[test]
+    fn canonical_is_the_identity_inside_and_collapses_faces() {
+        let u = [0.3, 0.7, 0.2, 0.9];
+        let c = canonical(&u);
+        assert!(
+            u.iter().zip(&c).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{c:?}"
+        );
+        // On the face u_1 = 1 every point is the vertex w = (1, 0, 0, 0, 0).
+        let a = canonical(&[1.0, 0.3, 0.8, 0.1]);
+        let b = canonical(&[1.0, 0.9, 0.0, 0.5]);
+        assert_eq!(a, b);
+        assert_eq!(to_simplex(&a), vec![1.0, 0.0, 0.0, 0.0, 0.0]);
+        // On u_2 = 1 the first coordinate is kept.
+        let e = canonical(&[0.4, 1.0, 0.6, 0.6]);
+        assert!((e[0] - 0.4).abs() < 1e-12 && e[1] == 1.0 && e[2] == 0.0 && e[3] == 0.0);
+    }
 
     #[test]
     fn round_trip_and_feasible() {

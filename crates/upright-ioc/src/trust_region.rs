@@ -5,7 +5,9 @@
 //! that box (in coordinates rescaled so the neighbourhood is the unit cube, so the length-
 //! scale bounds keep their meaning at any box size). The box doubles after `success_tolerance`
 //! consecutive batches that improved the best value, and halves after `failure_tolerance`
-//! batches that did not (as in TuRBO, Eriksson et al. 2019). A stationary GP fitted to the
+//! batches that did not (as in TuRBO, Eriksson et al. 2019). A box that fails again at its
+//! smallest side has collapsed: the optimiser then returns to the global phase until the
+//! best value improves, and starts a fresh box there. A stationary GP fitted to the
 //! whole cube is dominated by the largest losses far from the optimum; fitted to the
 //! neighbourhood it sees the local bowl, which is where the last digits are won.
 
@@ -61,6 +63,7 @@ pub struct TrustRegion {
     best: f64,
     successes: usize,
     failures: usize,
+    collapsed: bool,
 }
 
 impl TrustRegion {
@@ -71,6 +74,7 @@ impl TrustRegion {
             best,
             successes: 0,
             failures: 0,
+            collapsed: false,
         }
     }
 
@@ -89,9 +93,18 @@ impl TrustRegion {
             self.successes = 0;
         }
         if self.failures >= settings.failure_tolerance.max(1) {
+            if self.length <= settings.min_length {
+                self.collapsed = true;
+            }
             self.length = (0.5 * self.length).max(settings.min_length);
             self.failures = 0;
         }
+    }
+
+    /// Whether the box failed again at its smallest side: the neighbourhood of this
+    /// incumbent is exhausted, and more proposals inside it would repeat one point.
+    pub fn collapsed(&self) -> bool {
+        self.collapsed
     }
 
     /// The box of side `factor × length` centred on `centre`, clipped to the unit cube.
@@ -121,5 +134,23 @@ mod tests {
         let (lo, hi) = t.bounds(&[0.05, 0.5], 1.0);
         assert_eq!(lo, vec![0.0, 0.4]);
         assert!((hi[0] - 0.15).abs() < 1e-12 && (hi[1] - 0.6).abs() < 1e-12);
+        assert!(!t.collapsed());
+    }
+
+    #[test]
+    fn collapses_after_failing_at_the_smallest_side() {
+        let s = TrustRegionSettings {
+            initial_length: 0.2,
+            min_length: 0.05,
+            ..Default::default()
+        };
+        let mut t = TrustRegion::new(&s, 1.0);
+        for _ in 0..4 {
+            t.update(&s, 1.0);
+        }
+        assert!((t.length - 0.05).abs() < 1e-12 && !t.collapsed());
+        t.update(&s, 1.0);
+        t.update(&s, 1.0);
+        assert!(t.collapsed());
     }
 }
