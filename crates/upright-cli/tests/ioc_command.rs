@@ -13,9 +13,9 @@ fn study() -> String {
         .into_owned()
 }
 
+/// A fresh, existing temporary folder for test `name`.
 fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("upright-ioc-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = common::temp(&format!("ioc-{name}"));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

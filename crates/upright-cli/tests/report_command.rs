@@ -5,20 +5,10 @@
 
 mod common;
 
-use common::{repo, temp, upright};
+use common::{ok, repo, temp, upright};
 use std::path::{Path, PathBuf};
 use upright_study::analysis::MotionWindow;
 use upright_study::process::read_table;
-
-fn ok(o: &std::process::Output) -> String {
-    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
-    assert!(
-        o.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    stdout
-}
 
 /// Predicts the nominal study at 8 intervals into `out` with `set` parameters.
 fn predict(out: &Path, set: &str) {

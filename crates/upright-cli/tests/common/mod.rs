@@ -16,13 +16,20 @@ pub fn upright(args: &[&str]) -> std::process::Output {
 /// and stderr otherwise) and returns the output with its stdout as text.
 pub fn upright_ok(args: &[&str]) -> (std::process::Output, String) {
     let o = upright(args);
+    let stdout = ok(&o);
+    (o, stdout)
+}
+
+/// Asserts that a run succeeded (showing its stdout and stderr otherwise) and returns
+/// its stdout as text.
+pub fn ok(o: &std::process::Output) -> String {
     let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
         o.status.success(),
         "{stdout}\n{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    (o, stdout)
+    stdout
 }
 
 /// A path of the repository, as a string.
