@@ -51,7 +51,7 @@ pub struct IocArgs {
     #[arg(long)]
     identifiability: bool,
     /// The central-difference step in weight space for `--identifiability`.
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.02, requires = "identifiability")]
     step: f64,
 }
 

@@ -33,13 +33,15 @@ pub fn run(out: &Path, step: f64, jobs: usize, quiet: bool, p: &Probe<'_>) -> Re
             p.truth
         );
     }
+    // A run already in the folder is read (and checked) before the solves.
+    let runs = recovered_weights(out, p.truth)?;
     let t = std::time::Instant::now();
     let s = sensitivity(p.truth, step, jobs, p.residual)?;
     let seconds = t.elapsed().as_secs_f64();
     let text = report(&s, p);
     print!("{text}");
     println!("{} solves in {seconds:.1} s", 2 * (p.truth.len() - 1));
-    let recovered = recovered_errors(out, &s)?;
+    let recovered = split_errors(&runs, &s);
     if !recovered.is_empty() {
         print!("{}", recovered_table(&recovered, &s));
     }
@@ -80,10 +82,10 @@ struct Recovered {
     along: Vec<f64>,
 }
 
-/// The recovered weights of an `upright ioc` run already in `out` (its `summary.json`,
-/// one seed or every seed), each error split along the directions of `s`; none when
-/// there is no summary. A summary with other true weights is an error naming the file.
-fn recovered_errors(out: &Path, s: &Sensitivity) -> Result<Vec<Recovered>, CliError> {
+/// The recovered weights (seed, weights) of an `upright ioc` run already in `out` (its
+/// `summary.json`, one seed or every seed); none when there is no summary. A summary
+/// with other true weights, or without weights, is an error naming the file.
+fn recovered_weights(out: &Path, truth: &[f64]) -> Result<Vec<(u64, Vec<f64>)>, CliError> {
     let path = out.join("summary.json");
     let Ok(text) = std::fs::read_to_string(&path) else {
         return Ok(Vec::new());
@@ -96,13 +98,12 @@ fn recovered_errors(out: &Path, s: &Sensitivity) -> Result<Vec<Recovered>, CliEr
             .map(serde_json::Value::as_f64)
             .collect()
     };
-    let truth =
+    let theirs =
         numbers(&v["truth"]).ok_or_else(|| format!("{}: no `truth` array", path.display()))?;
-    if truth.len() != s.at.len() || truth.iter().zip(&s.at).any(|(a, b)| (a - b).abs() > 1e-12) {
+    if theirs.len() != truth.len() || theirs.iter().zip(truth).any(|(a, b)| (a - b).abs() > 1e-12) {
         return Err(format!(
-            "{}: its truth {truth:?} is not the study's {:?}; give another --out",
-            path.display(),
-            s.at
+            "{}: its truth {theirs:?} is not the study's {truth:?}; give another --out",
+            path.display()
         )
         .into());
     }
@@ -110,28 +111,37 @@ fn recovered_errors(out: &Path, s: &Sensitivity) -> Result<Vec<Recovered>, CliEr
         Some(a) => a.iter().collect(),
         None => vec![&v],
     };
-    let norm = s.at.iter().map(|x| x * x).sum::<f64>().sqrt();
     runs.iter()
         .map(|r| {
             let w = numbers(&r["weights"])
-                .filter(|w| w.len() == s.at.len())
+                .filter(|w| w.len() == truth.len())
                 .ok_or_else(|| {
-                    format!("{}: a seed without {} weights", path.display(), s.at.len())
+                    format!("{}: a seed without {} weights", path.display(), truth.len())
                 })?;
+            Ok((r["seed"].as_u64().unwrap_or(0), w))
+        })
+        .collect::<Result<_, String>>()
+        .map_err(CliError::from)
+}
+
+/// Each recovered weight vector's error split along the directions of `s`.
+fn split_errors(runs: &[(u64, Vec<f64>)], s: &Sensitivity) -> Vec<Recovered> {
+    let norm = s.at.iter().map(|x| x * x).sum::<f64>().sqrt();
+    runs.iter()
+        .map(|(seed, w)| {
             let diff: Vec<f64> = w.iter().zip(&s.at).map(|(a, b)| a - b).collect();
-            Ok(Recovered {
-                seed: r["seed"].as_u64().unwrap_or(0),
+            Recovered {
+                seed: *seed,
                 error: diff.iter().map(|x| x * x).sum::<f64>().sqrt() / norm,
                 along: s
                     .directions
                     .iter()
                     .map(|d| d.weights.iter().zip(&diff).map(|(a, b)| a * b).sum::<f64>() / norm)
                     .collect(),
-                weights: w,
-            })
+                weights: w.clone(),
+            }
         })
-        .collect::<Result<_, String>>()
-        .map_err(CliError::from)
+        .collect()
 }
 
 /// The recovered weights' errors along the directions, one row per seed.

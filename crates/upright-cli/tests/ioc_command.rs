@@ -173,15 +173,9 @@ fn a_misspelt_key_names_the_key_and_the_file() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-/// Whether the shared squat model is beside the checkout (it says so when not).
+/// Whether the shared squat model is beside the checkout ([`common::shared_model`]).
 fn squat_model_present() -> bool {
-    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/models/squatToStand_3dof9musc.osim");
-    let present = model.exists();
-    if !present {
-        eprintln!("shared squat model {} not found; skipped", model.display());
-    }
-    present
+    common::shared_model("squatToStand_3dof9musc.osim").is_some()
 }
 
 /// A squat-to-stand IOC study on a coarse mesh and a tiny budget, next to the repository's

@@ -5,7 +5,6 @@ mod common;
 use common::repo;
 use common::upright;
 
-use std::path::PathBuf;
 
 #[test]
 fn info_lists_bodies_contacts_and_mass() {
@@ -38,12 +37,9 @@ fn info_lists_bodies_contacts_and_mass() {
 
 #[test]
 fn info_says_muscles_apply_no_force_yet() {
-    let shared =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models/2D_gait.osim");
-    if !shared.exists() {
-        eprintln!("SKIPPED: {} not present", shared.display());
+    let Some(shared) = common::shared_model("2D_gait.osim") else {
         return;
-    }
+    };
     let out = upright(&["model", "info", &shared.to_string_lossy()]);
     assert!(
         out.status.success(),

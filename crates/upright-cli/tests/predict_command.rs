@@ -251,7 +251,7 @@ fn a_sweep_restarted_after_losing_a_member_skips_the_finished_one() {
 
 #[test]
 fn predict_runs_the_muscle_driven_squat_study() {
-    if !Path::new(&repo("../shared/models/squatToStand_3dof9musc.osim")).exists() {
+    if common::shared_model("squatToStand_3dof9musc.osim").is_none() {
         return;
     }
     let out = temp("predict-squat");

@@ -13,7 +13,7 @@ fn json(path: &Path) -> serde_json::Value {
 
 #[test]
 fn static_holds_the_compliant_squat_at_both_ends() {
-    if !Path::new(&repo("../shared/models/squatToStand_3dof9musc.osim")).exists() {
+    if common::shared_model("squatToStand_3dof9musc.osim").is_none() {
         return;
     }
     for (posture, knee_deg) in [("start", -114.59155902616465), ("end", 0.0)] {

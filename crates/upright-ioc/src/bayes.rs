@@ -5,7 +5,7 @@ use crate::design::latin_hypercube;
 use crate::gp::{Gp, Hyper};
 use crate::nelder_mead::minimize;
 use crate::rng::Rng;
-use crate::trust_region::{TrustRegion, TrustRegionSettings};
+use crate::trust_region::{improves, TrustRegion, TrustRegionSettings};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the Bayesian optimiser.
@@ -144,19 +144,25 @@ impl BayesOpt {
         let centre = self.x[best_all].clone();
         // The fitting neighbourhood [flo, fhi] (the unit cube in the global phase) and the
         // search box inside it.
-        if self.region.as_ref().is_some_and(TrustRegion::collapsed) {
-            self.collapsed_at = Some(self.y[best_all]);
-            self.region = None;
-        }
-        if self.collapsed_at.is_some_and(|c| self.y[best_all] < c) {
-            self.collapsed_at = None;
-        }
-        let global_until_better = self.collapsed_at.is_some();
-        let local = self
+        let best_y = self.y[best_all];
+        let tr = self
             .settings
             .trust_region
             .clone()
-            .filter(|t| self.x.len() >= t.after && !global_until_better);
+            .filter(|t| self.x.len() >= t.after);
+        if let (Some(t), Some(r)) = (&tr, self.region.as_mut()) {
+            r.update(t, best_y);
+        }
+        // A collapsed region hands over to the global phase at once, until the best value
+        // improves as much as a trust-region success needs.
+        if self.region.as_ref().is_some_and(TrustRegion::collapsed) {
+            self.collapsed_at = Some(best_y);
+            self.region = None;
+        }
+        if self.collapsed_at.is_some_and(|c| improves(best_y, c)) {
+            self.collapsed_at = None;
+        }
+        let local = tr.filter(|_| self.collapsed_at.is_none());
         let (flo, fhi, slo, shi, chosen) = match &local {
             None => {
                 let d = self.dim;
@@ -169,10 +175,8 @@ impl BayesOpt {
                 )
             }
             Some(t) => {
-                let best_y = self.y[best_all];
-                match self.region.as_mut() {
-                    Some(r) => r.update(t, best_y),
-                    None => self.region = Some(TrustRegion::new(t, best_y)),
+                if self.region.is_none() {
+                    self.region = Some(TrustRegion::new(t, best_y));
                 }
                 let region = self.region.clone().unwrap_or(TrustRegion::new(t, best_y));
                 let (slo, shi) = region.bounds(&centre, 1.0);
@@ -241,7 +245,7 @@ impl BayesOpt {
                 let u: Vec<f64> = (0..self.dim)
                     .map(|j| slo[j] + self.rng.uniform() * (shi[j] - slo[j]))
                     .collect();
-                out.push(u);
+                out.push(self.representative(u));
             }
             return out;
         };
@@ -277,10 +281,20 @@ impl BayesOpt {
             if let Some(g) = gp.with_observation(&p, m) {
                 gp = g;
             }
-            out.push(unscale(&p));
+            // The representative in cube coordinates: rescaling could move a point on a
+            // face off it by a rounding error, which the map near u_i = 1 magnifies.
+            out.push(self.representative(unscale(&p)));
             self.proposals += 1;
         }
         out
+    }
+
+    /// The representative of cube point `u` (itself without a canonical map).
+    fn representative(&self, u: Vec<f64>) -> Vec<f64> {
+        match self.canonical {
+            Some(f) => f(&u),
+            None => u,
+        }
     }
 
     /// The side of the trust region, once the local phase has started.
@@ -394,5 +408,69 @@ mod tests {
             bo.best().map(|(x, y)| (x.to_vec(), y))
         };
         assert_eq!(run(), run());
+    }
+
+    #[test]
+    fn a_collapsed_trust_region_hands_over_to_the_global_phase() {
+        let mut bo = BayesOpt::new(
+            2,
+            BayesSettings {
+                initial_points: 4,
+                seed: 5,
+                trust_region: Some(TrustRegionSettings {
+                    after: 4,
+                    initial_length: 0.2,
+                    min_length: 0.05,
+                    failure_tolerance: 1,
+                    min_fit_points: 4,
+                    ..Default::default()
+                }),
+                ..Default::default()
+            },
+        );
+        // A bowl, then a flat plateau: nothing improves once the local phase starts.
+        let f = |p: &[f64]| ((p[0] - 0.3).powi(2) + (p[1] - 0.6).powi(2)).min(0.05);
+        for p in bo.ask(4) {
+            let y = f(&p);
+            bo.tell(p, y);
+        }
+        assert_eq!(bo.trust_length(), None, "the initial design is global");
+        let mut lengths = Vec::new();
+        for _ in 0..6 {
+            for p in bo.ask(1) {
+                bo.tell(p, 1.0);
+            }
+            lengths.push(bo.trust_length());
+        }
+        // 0.2 on entry, halved at each failure to the smallest side, which fails once
+        // more and collapses at once: the optimiser is global again (no region).
+        assert_eq!(
+            lengths,
+            vec![Some(0.2), Some(0.1), Some(0.05), None, None, None],
+            "trust-region sides"
+        );
+        // A clear improvement starts a fresh region around the new best point.
+        let p = bo.ask(1).remove(0);
+        bo.tell(p, -1.0);
+        bo.ask(1);
+        assert_eq!(bo.trust_length(), Some(0.2));
+    }
+
+    #[test]
+    fn proposals_on_a_collapsing_face_are_its_representative() {
+        let mut bo =
+            BayesOpt::new(3, BayesSettings::default()).with_canonical(crate::simplex::canonical);
+        for _ in 0..20 {
+            for p in bo.ask(2) {
+                // Lowest towards the face u_1 = 1 (the vertex w_1 = 1).
+                let y = 1.0 - p[0];
+                if p[0] >= 1.0 {
+                    assert!(p[1..].iter().all(|&v| v == 0.0), "{p:?}");
+                }
+                bo.tell(p, y);
+            }
+        }
+        let (x, _) = bo.best().unwrap();
+        assert!(x[0] > 0.95, "{x:?}");
     }
 }

@@ -245,7 +245,8 @@ pub fn run<L: LowerLevel>(
                         std::io::ErrorKind::InvalidData,
                         format!(
                             "evaluation {} of the history has weights {:?}, but this run proposes {:?}: \
-                             the history belongs to another run (other study, optimiser or seed); \
+                             the history belongs to another run (other study, optimiser or seed, \
+                             or an earlier version of upright's optimiser); \
                              remove it or choose another output folder",
                             evaluations.len() + i + 1,
                             e.weights,

@@ -142,18 +142,6 @@ impl Sensitivity {
             })
             .collect()
     }
-
-    /// The expected relative weight error of a least-squares fit to data with white
-    /// noise of RMS `noise` on every residual entry, `m` entries in all (the linearised
-    /// covariance `σ² (JᵀJ)⁻¹` with `|r|² = Σ r_i² / m`): `σ √(Σ_k 1 / (m s_k²)) / |w|`.
-    pub fn white_noise_error(&self, noise: f64, m: usize) -> f64 {
-        let trace: f64 = self
-            .directions
-            .iter()
-            .map(|d| 1.0 / (m as f64 * d.singular_value.powi(2)).max(f64::MIN_POSITIVE))
-            .sum();
-        noise * trace.sqrt() / norm(&self.at)
-    }
 }
 
 fn norm(v: &[f64]) -> f64 {
@@ -163,8 +151,9 @@ fn norm(v: &[f64]) -> f64 {
 /// The sensitivity of `residual` at weights `at` by central differences of `step` along
 /// the simplex's tangent basis. `residual` returns the residual vector scaled so that
 /// its Euclidean norm is the RMS it measures; the `2 (d - 1)` calls run on up to `jobs`
-/// threads. Errors: a step that leaves the simplex (a weight below `step`), and any
-/// error of `residual`, with the weights it was called at.
+/// threads. Errors: a step that leaves the simplex (some `w_i < step · |b_k,i|` for a
+/// basis vector `b_k`, so keep `step` below the smallest weight), an empty or non-finite
+/// residual, and any error of `residual`, each with the weights it was called at.
 pub fn sensitivity<F>(
     at: &[f64],
     step: f64,
@@ -206,6 +195,17 @@ where
     let mut values = Vec::with_capacity(points.len());
     for (p, r) in points.iter().zip(results) {
         values.push(r.map_err(|e| format!("residual at weights {p:?}: {e}"))?);
+    }
+    for (p, v) in points.iter().zip(&values) {
+        if v.is_empty() {
+            return Err(format!("residual at weights {p:?} is empty"));
+        }
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "residual at weights {p:?} has the non-finite entry {} at {i}",
+                v[i]
+            ));
+        }
     }
     let m = values[0].len();
     if let Some(bad) = values.iter().find(|v| v.len() != m) {
@@ -308,7 +308,7 @@ mod tests {
                 assert!((r - a[i * 3 + j]).abs() < 1e-12, "({i}, {j}): {r}");
             }
         }
-        // Trace and determinant are kept.
+        // The trace is kept.
         assert!((values.iter().sum::<f64>() - 8.0).abs() < 1e-12);
     }
 
@@ -348,5 +348,9 @@ mod tests {
         assert!(e.contains("leaves the simplex"), "{e}");
         let e = sensitivity(&[0.5, 0.5], 0.05, 1, |_| Err("boom".into())).unwrap_err();
         assert!(e.contains("boom") && e.contains("weights"), "{e}");
+        let e = sensitivity(&[0.5, 0.5], 0.05, 1, |w| Ok(vec![w[0], f64::NAN])).unwrap_err();
+        assert!(e.contains("non-finite") && e.contains("weights"), "{e}");
+        let e = sensitivity(&[0.5, 0.5], 0.05, 1, |_| Ok(Vec::new())).unwrap_err();
+        assert!(e.contains("empty"), "{e}");
     }
 }

@@ -55,6 +55,12 @@ impl Default for TrustRegionSettings {
     }
 }
 
+/// Whether `new` improves on `old` by enough to count (0.1 % of its size): what makes a
+/// trust-region batch a success, and what ends the global phase after a collapse.
+pub fn improves(new: f64, old: f64) -> bool {
+    new < old - 1e-3 * old.abs()
+}
+
 /// The state of the trust region between batches.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrustRegion {
@@ -80,7 +86,7 @@ impl TrustRegion {
 
     /// Updates the side after a batch whose best value so far is `best`.
     pub fn update(&mut self, settings: &TrustRegionSettings, best: f64) {
-        if best < self.best - 1e-3 * self.best.abs() {
+        if improves(best, self.best) {
             self.successes += 1;
             self.failures = 0;
         } else {

@@ -4,7 +4,7 @@
 //! errors naming the file, the key and what is accepted.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
 use upright_model::path::partial_moment_arms;
 use upright_study::muscle_predict::prepare_muscle;
@@ -12,14 +12,12 @@ use upright_study::muscle_results::write_muscle_results;
 use upright_study::output::{Block, MocoTable, Summary};
 use upright_study::study::Study;
 
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-}
+mod common;
+
+use common::repo;
 
 fn shared_model_present() -> bool {
-    repo("../shared/models/squatToStand_3dof9musc.osim").exists()
+    common::shared_squat_model()
 }
 
 /// Columns of a CSV file by header name.
@@ -39,7 +37,6 @@ fn read_csv(path: &Path) -> HashMap<String, Vec<f64>> {
 #[test]
 fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
     if !shared_model_present() {
-        eprintln!("shared squat model not found; skipped");
         return;
     }
     let mut study = Study::read(&repo("studies/squat_to_stand_effort.toml")).unwrap();

@@ -3,16 +3,13 @@
 //! excitations equal activations at the start; and two goals' reported values are
 //! recomputed from the solution by Simpson's rule, independently of the integrand code.
 
-use std::path::PathBuf;
 use upright_model::dynamics::{center_of_mass, kinematics};
 use upright_study::muscle_predict::prepare_muscle;
 use upright_study::study::Study;
 
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-}
+mod common;
+
+use common::repo;
 
 /// ∫ f dt over Hermite-Simpson rows (knot, midpoint, knot, ...).
 fn simpson(times: &[f64], f: &[f64]) -> f64 {
@@ -26,8 +23,7 @@ fn simpson(times: &[f64], f: &[f64]) -> f64 {
 
 #[test]
 fn eq56_study_holds_its_end_conditions_and_reports_its_goals() {
-    if !repo("../shared/models/squatToStand_3dof9musc.osim").exists() {
-        eprintln!("shared squat model not found; skipped");
+    if !common::shared_squat_model() {
         return;
     }
     let mut study = Study::read(&repo("studies/squat_to_stand_eq56.toml")).unwrap();

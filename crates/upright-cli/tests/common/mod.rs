@@ -32,6 +32,26 @@ pub fn ok(o: &std::process::Output) -> String {
     stdout
 }
 
+/// The shared model `file` (`../shared/models/file` beside the checkout), if present.
+/// When it is not, the test says it skipped; with `UPRIGHT_REQUIRE_SHARED` set (as
+/// `.ci/run` does when the shared models are there) a missing model fails the test
+/// instead, so that a wrong path cannot silently skip it.
+pub fn shared_model(file: &str) -> Option<PathBuf> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/models")
+        .join(file);
+    if path.exists() {
+        return Some(path);
+    }
+    assert!(
+        std::env::var_os("UPRIGHT_REQUIRE_SHARED").is_none(),
+        "{} not found, and UPRIGHT_REQUIRE_SHARED is set",
+        path.display()
+    );
+    eprintln!("SKIPPED: shared model {} not found", path.display());
+    None
+}
+
 /// A path of the repository, as a string.
 pub fn repo(path: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

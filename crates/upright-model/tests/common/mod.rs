@@ -4,11 +4,18 @@
 use std::path::PathBuf;
 
 /// The shared models folder (`../shared/models` beside the repository), if present.
+/// With `UPRIGHT_REQUIRE_SHARED` set (as `.ci/run` does when the folder is there) a
+/// missing folder fails the test instead of skipping it.
 pub fn shared_models() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models");
     if dir.is_dir() {
         Some(dir)
     } else {
+        assert!(
+            std::env::var_os("UPRIGHT_REQUIRE_SHARED").is_none(),
+            "{} not found, and UPRIGHT_REQUIRE_SHARED is set",
+            dir.display()
+        );
         eprintln!(
             "\n*** SKIPPED: shared models not found at {} ***\n",
             dir.display()

@@ -4,7 +4,8 @@
 //! The loss (the seed's eq. 5.8 as implemented here, in the form of its eq. 5.3): for
 //! each signal group, the mean over its signals of the root-mean-square difference
 //! between prediction and measurement over normalised time (101 points from the motion's
-//! start to its end), each divided by the measured signal's range; then the mean of the
+//! start to its end), each divided by a range (an angle's own measured range; for the
+//! activations, the largest measured range among the muscles); then the mean of the
 //! groups weighted by the study's `[loss]` weights. The groups are the joint angles (the
 //! seed's loss) and, when weighted, the muscle activations against synthetic EMG
 //! envelopes.
@@ -353,7 +354,7 @@ impl SquatCase {
     }
 
     /// The prediction at `weights` (solved from the study's first guess, as the upper
-    /// level does) minus the truth's own signals, every signal and point of every
+    /// level does with `start = "cold"`) minus the truth's own signals, every signal and point of every
     /// compared group divided by its range and scaled so that the squared norm is the
     /// loss-weighted mean of the squared normalised differences; for
     /// [`upright_ioc::identifiability`].

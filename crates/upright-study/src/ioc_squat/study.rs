@@ -72,7 +72,8 @@ pub struct SquatTruth {
 }
 
 /// The signal groups of the upper-level loss and their weights: the loss is the weighted
-/// mean of each group's mean over its signals of RMS / range.
+/// mean of each group's mean over its signals of RMS / range (an angle's own range; the
+/// activations all use the largest muscle's range).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SquatLoss {
@@ -241,6 +242,12 @@ impl SquatIocStudy {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{key} = {v}: accepted a finite number >= 0"));
             }
+        }
+        if !(l.angles + l.activations).is_finite() {
+            return Err(format!(
+                "loss.angles + loss.activations = {} + {}: their sum must be finite",
+                l.angles, l.activations
+            ));
         }
         if l.angles + l.activations <= 0.0 {
             return Err(
