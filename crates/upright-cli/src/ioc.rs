@@ -53,6 +53,10 @@ pub struct IocArgs {
     /// The central-difference step in weight space for `--identifiability`.
     #[arg(long, default_value_t = 0.02, requires = "identifiability")]
     step: f64,
+    /// Differentiate at these weights (comma-separated, summing to 1) instead of the
+    /// study's true weights, for example at a run's recovered weights.
+    #[arg(long, value_delimiter = ',', requires = "identifiability")]
+    at: Option<Vec<f64>>,
 }
 
 /// The optimiser names of the command line.
@@ -245,6 +249,7 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
             let residual = |w: &[f64]| case.residual(w);
             let probe = Probe {
                 truth: &study.truth.weights,
+                at: args.at.as_deref().unwrap_or(&study.truth.weights),
                 names: case.goal_names(),
                 residual: &residual,
                 units: "RMS / range, loss-weighted over the compared signals",
@@ -292,6 +297,7 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
         let residual = |w: &[f64]| case.residual(w);
         let probe = Probe {
             truth: &study.truth.weights,
+            at: args.at.as_deref().unwrap_or(&study.truth.weights),
             names: (1..=4).map(|i| format!("w{i}")).collect(),
             residual: &residual,
             units: "fraction of each state's range",
@@ -313,6 +319,8 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
 
 /// `--identifiability` on either case, on every core.
 fn identifiability(args: &IocArgs, probe: &Probe<'_>) -> Result<ExitCode, CliError> {
+    ioc_identifiability::check_at(probe.at, &probe.names)
+        .map_err(|e| format!("{}: {e}", args.study.display()))?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let jobs = args.jobs.unwrap_or(cores);
     ioc_identifiability::run(&args.out, args.step, jobs, args.quiet, probe)?;

@@ -10,10 +10,13 @@ use upright_ioc::identifiability::{sensitivity, Sensitivity};
 /// A residual map of weights (its norm an RMS).
 pub type ResidualFn<'a> = dyn Fn(&[f64]) -> Result<Vec<f64>, String> + Sync + 'a;
 
-/// What the case supplies: the truth, the residual and the units and noise it is read in.
+/// What the case supplies: the truth, the weights to differentiate at, the residual and the
+/// units and noise it is read in.
 pub struct Probe<'a> {
     /// The true weights (where the sensitivity is taken).
     pub truth: &'a [f64],
+    /// Where the sensitivity is taken (the truth unless `--at` says otherwise).
+    pub at: &'a [f64],
     /// The names of the weights, in order.
     pub names: Vec<String>,
     /// The residual map (its norm is an RMS in `units`).
@@ -24,29 +27,52 @@ pub struct Probe<'a> {
     pub noise: Option<f64>,
 }
 
-/// Computes, prints and writes the sensitivity at the truth with central-difference `step`.
+/// Checks weights given with `--at` against the case's `names`: one per goal, each
+/// finite and non-negative, summing to 1.
+pub fn check_at(at: &[f64], names: &[String]) -> Result<(), CliError> {
+    if at.len() != names.len() {
+        return Err(format!(
+            "--at: {} weights given; the study has {} goals ({})",
+            at.len(),
+            names.len(),
+            names.join(", ")
+        )
+        .into());
+    }
+    let sum: f64 = at.iter().sum();
+    if at.iter().any(|w| !w.is_finite() || *w < 0.0) || (sum - 1.0).abs() > 1e-6 {
+        return Err(format!(
+            "--at {at:?}: accepted are finite weights >= 0 that sum to 1 (these sum to {sum})"
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// Computes, prints and writes the sensitivity at `p.at` with central-difference `step`.
 pub fn run(out: &Path, step: f64, jobs: usize, quiet: bool, p: &Probe<'_>) -> Result<(), CliError> {
     if !quiet {
         eprintln!(
             "identifiability: {} solves at w = {:?} ± {step} along the simplex's tangent basis ...",
-            2 * (p.truth.len() - 1),
-            p.truth
+            2 * (p.at.len() - 1),
+            p.at
         );
     }
     // A run already in the folder is read (and checked) before the solves.
     let runs = recovered_weights(out, p.truth)?;
     let t = std::time::Instant::now();
-    let s = sensitivity(p.truth, step, jobs, p.residual)?;
+    let s = sensitivity(p.at, step, jobs, p.residual)?;
     let seconds = t.elapsed().as_secs_f64();
     let text = report(&s, p);
     print!("{text}");
-    println!("{} solves in {seconds:.1} s", 2 * (p.truth.len() - 1));
-    let recovered = split_errors(&runs, &s);
+    println!("{} solves in {seconds:.1} s", 2 * (p.at.len() - 1));
+    let recovered = split_errors(&runs, p.truth, &s);
     if !recovered.is_empty() {
         print!("{}", recovered_table(&recovered, &s));
     }
     let v = json!({
         "at": s.at,
+        "truth": p.truth,
         "step": s.step,
         "goals": p.names,
         "units": p.units,
@@ -124,12 +150,12 @@ fn recovered_weights(out: &Path, truth: &[f64]) -> Result<Vec<(u64, Vec<f64>)>, 
         .map_err(CliError::from)
 }
 
-/// Each recovered weight vector's error split along the directions of `s`.
-fn split_errors(runs: &[(u64, Vec<f64>)], s: &Sensitivity) -> Vec<Recovered> {
-    let norm = s.at.iter().map(|x| x * x).sum::<f64>().sqrt();
+/// Each recovered weight vector's error against `truth` split along the directions of `s`.
+fn split_errors(runs: &[(u64, Vec<f64>)], truth: &[f64], s: &Sensitivity) -> Vec<Recovered> {
+    let norm = truth.iter().map(|x| x * x).sum::<f64>().sqrt();
     runs.iter()
         .map(|(seed, w)| {
-            let diff: Vec<f64> = w.iter().zip(&s.at).map(|(a, b)| a - b).collect();
+            let diff: Vec<f64> = w.iter().zip(truth).map(|(a, b)| a - b).collect();
             Recovered {
                 seed: *seed,
                 error: diff.iter().map(|x| x * x).sum::<f64>().sqrt() / norm,
@@ -174,7 +200,7 @@ fn report(s: &Sensitivity, p: &Probe<'_>) -> String {
         "Sensitivity of the prediction to the weights at w = ({}), central differences of {}.\n\
          Singular value: RMS change ({}) per unit step of the weights along the direction.\n\n\
          | Direction ({}) | Singular value |{}\n|---|---|{}\n",
-        p.truth.iter().map(|w| format!("{w}")).collect::<Vec<_>>().join(", "),
+        p.at.iter().map(|w| format!("{w}")).collect::<Vec<_>>().join(", "),
         s.step,
         p.units,
         p.names.join(", "),
@@ -195,8 +221,8 @@ fn report(s: &Sensitivity, p: &Probe<'_>) -> String {
             p.units,
             100.0 * s.indistinct_error(n)
         );
-        t += "\nHow far each weight can move with the prediction within the noise:\n\n| Goal | True weight | ± |\n|---|---|---|\n";
-        for ((name, w), h) in p.names.iter().zip(p.truth).zip(s.indistinct_half_widths(n)) {
+        t += "\nHow far each weight can move with the prediction within the noise:\n\n| Goal | Weight | ± |\n|---|---|---|\n";
+        for ((name, w), h) in p.names.iter().zip(p.at).zip(s.indistinct_half_widths(n)) {
             t += &format!("| {name} | {w} | {h:.3} |\n");
         }
     }

@@ -284,6 +284,43 @@ fn identifiability_of_the_general_case_sees_every_direction() {
         assert!(*s > 0.05, "direction {k}: singular value {s}");
     }
     assert!(d.windows(2).all(|p| p[0].0 >= p[1].0), "most visible first");
+    // Elsewhere than at the truth, with --at; the truth is kept for reference.
+    let elsewhere = out.join("at");
+    let e = elsewhere.to_string_lossy().into_owned();
+    let with_at = |at: &str| {
+        upright(&[
+            "ioc",
+            &study(),
+            "--out",
+            &e,
+            "--identifiability",
+            "--at",
+            at,
+        ])
+    };
+    common::ok(&with_at("0.25,0.25,0.25,0.25"));
+    let v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(elsewhere.join("identifiability.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(v["at"], serde_json::json!([0.25, 0.25, 0.25, 0.25]));
+    assert_eq!(v["truth"], serde_json::json!([0.1, 0.2, 0.3, 0.4]));
+    assert_ne!(
+        directions(&elsewhere),
+        d,
+        "another point, another sensitivity"
+    );
+    for (at, says) in [("0.5,0.5", "4 goals"), ("0.5,0.5,0.5,0.5", "sum to 1")] {
+        let r = with_at(at);
+        assert!(!r.status.success());
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            err.contains(says) && err.contains("ioc_general.toml"),
+            "{at}: {err}"
+        );
+    }
+    let r = upright(&["ioc", &study(), "--out", &e, "--step", "0.01"]);
+    assert!(!r.status.success(), "--step alone is refused");
     // After a search in the same folder, the recovered weights' error is split along the
     // directions; the directions are an orthonormal basis of the simplex's tangent space,
     // so the squares of the parts sum to e_r².

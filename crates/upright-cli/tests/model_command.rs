@@ -5,7 +5,6 @@ mod common;
 use common::repo;
 use common::upright;
 
-
 #[test]
 fn info_lists_bodies_contacts_and_mass() {
     let file = repo("models/sts_amputee_left.osim");
