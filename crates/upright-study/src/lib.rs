@@ -14,6 +14,7 @@ pub mod output;
 pub mod path_taylor;
 pub mod point_cache;
 pub mod predict;
+mod prepare_common;
 pub mod process;
 pub mod report;
 pub mod results;

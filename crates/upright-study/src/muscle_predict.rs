@@ -4,6 +4,7 @@
 
 use crate::muscle_driven::{MuscleDriven, MuscleTask};
 use crate::muscle_goals::MuscleGoal;
+use crate::prepare_common::{coordinate_bound, solve_from_guess, with_parameters};
 use crate::static_posture::{PostureSolution, StaticPosture};
 use crate::study::{Constraint, Goal, Study};
 use upright_model::{read_file, Model, ReadOptions};
@@ -71,13 +72,7 @@ pub fn prepare_muscle(
     study: &Study,
     parameters: &[(String, f64)],
 ) -> Result<MusclePrepared, String> {
-    let file = study.source.display().to_string();
-    let mut study = study.clone();
-    for (k, v) in parameters {
-        study
-            .set_parameter(k, *v)
-            .map_err(|e| format!("{file}: {e}"))?;
-    }
+    let (file, study) = with_parameters(study, parameters)?;
     let spec = study
         .muscles
         .clone()
@@ -121,19 +116,15 @@ pub fn prepare_muscle(
                 min,
                 max,
             } => {
-                let d = model.dof_index(coordinate).ok_or_else(|| {
-                    format!(
-                        "{key}: model `{}` has no coordinate `{coordinate}`; it has: {}",
-                        model.name,
-                        model.dof_names().join(", ")
-                    )
-                })?;
-                let b = coordinate_bounds[d];
-                let lo = min.as_ref().map(|q| q.si("min")).transpose();
-                let hi = max.as_ref().map(|q| q.si("max")).transpose();
-                let lo = lo.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.lower);
-                let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.upper);
-                coordinate_bounds[d] = Bounds::new(lo, hi);
+                let so_far = coordinate_bounds.clone();
+                let (d, b) = coordinate_bound(
+                    &model,
+                    coordinate,
+                    (min.as_ref(), max.as_ref()),
+                    &|d| so_far[d],
+                    &key,
+                )?;
+                coordinate_bounds[d] = b;
             }
             Constraint::StaticTendonForces { at } => {
                 static_ends.0 |= at.start();
@@ -303,15 +294,12 @@ impl MusclePrepared {
         start: Option<&Trajectory>,
         progress: Option<Progress<'_>>,
     ) -> Result<Solution, String> {
-        let t = &self.transcription;
-        let x = t
-            .initial_point(start.unwrap_or(&self.guess))
-            .map_err(|e| e.to_string())?;
-        let start = upright_ocp::NlpStart {
-            x,
-            multipliers: None,
-        };
-        t.solve_from(&start, &self.settings, progress, 0.0)
-            .map_err(|e| e.to_string())
+        solve_from_guess(
+            &self.transcription,
+            &self.guess,
+            &self.settings,
+            start,
+            progress,
+        )
     }
 }

@@ -2,6 +2,7 @@
 //! changed, end postures found, problem transcribed, first guess built.
 
 use crate::guess::{place_centroid, planted_interpolation, sphere_centroid};
+use crate::prepare_common::{coordinate_bound, dof, solve_from_guess, with_parameters};
 use crate::study::{solve_posture, Constraint, Goal, Study};
 use crate::torque_driven::{Task, TorqueDriven};
 use upright_model::{read_file, Model, ReadOptions};
@@ -28,27 +29,10 @@ pub struct Prepared {
     pub settings: SolverSettings,
 }
 
-/// Index of coordinate `name` in `model`, or a message listing the coordinates.
-fn dof(model: &Model, name: &str, key: &str) -> Result<usize, String> {
-    model.dof_index(name).ok_or_else(|| {
-        format!(
-            "{key}: model `{}` has no coordinate `{name}`; it has: {}",
-            model.name,
-            model.dof_names().join(", ")
-        )
-    })
-}
-
 /// Applies `parameters` to `study` and builds the problem; every message names the study
 /// file and what is wrong.
 pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, String> {
-    let file = study.source.display().to_string();
-    let mut study = study.clone();
-    for (k, v) in parameters {
-        study
-            .set_parameter(k, *v)
-            .map_err(|e| format!("{file}: {e}"))?;
-    }
+    let (file, study) = with_parameters(study, parameters)?;
     let (task_spec, mesh) = study.check_prediction()?;
     let (task_spec, mesh) = (task_spec.clone(), mesh.clone());
     let model_path = study.model_path();
@@ -82,13 +66,13 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
                 max,
             } => {
                 let key = format!("{file}: constraints[{i}]");
-                let d = dof(&model, coordinate, &key)?;
-                let range = model.coordinates[model.dofs()[d]].range;
-                let lo = min.as_ref().map(|q| q.si("min")).transpose();
-                let hi = max.as_ref().map(|q| q.si("max")).transpose();
-                let lo = lo.map_err(|e| format!("{key}: {e}"))?.unwrap_or(range[0]);
-                let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(range[1]);
-                coordinate_bounds.push((d, Bounds::new(lo, hi)));
+                let range = |d: usize| {
+                    let r = model.coordinates[model.dofs()[d]].range;
+                    Bounds::new(r[0], r[1])
+                };
+                let bound =
+                    coordinate_bound(&model, coordinate, (min.as_ref(), max.as_ref()), &range, &key)?;
+                coordinate_bounds.push(bound);
             }
             other => {
                 return Err(format!(
@@ -233,15 +217,12 @@ impl Prepared {
         start: Option<&Trajectory>,
         progress: Option<Progress<'_>>,
     ) -> Result<Solution, String> {
-        let t = &self.transcription;
-        let x = t
-            .initial_point(start.unwrap_or(&self.guess))
-            .map_err(|e| e.to_string())?;
-        let start = upright_ocp::NlpStart {
-            x,
-            multipliers: None,
-        };
-        t.solve_from(&start, &self.settings, progress, 0.0)
-            .map_err(|e| e.to_string())
+        solve_from_guess(
+            &self.transcription,
+            &self.guess,
+            &self.settings,
+            start,
+            progress,
+        )
     }
 }
