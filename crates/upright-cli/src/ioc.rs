@@ -267,9 +267,27 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
                     .collect();
             };
             let (vs_data, vs_truth) = case.rmse_deg(tr);
+            // At the true weights the angles are as far from the measurements as the
+            // noise (the floor); a fit well beyond it is another basin, not the noise.
+            let (worst, ratio) = names
+                .iter()
+                .zip(vs_data.iter().zip(&floor))
+                .map(|(n, (v, f))| (n, v / f.max(1e-12)))
+                .fold(
+                    (None, 0.0),
+                    |a, (n, r)| if r > a.1 { (Some(n), r) } else { a },
+                );
+            if ratio > 2.0 && !args.quiet {
+                eprintln!(
+                    "warning: at the best weights {:.4?} the {} angle is {ratio:.1} times the noise floor from the measurements: the upper level may have stopped in another basin; try a larger --budget or other seeds",
+                    r.best_weights,
+                    worst.map_or("", |s| s.as_str())
+                );
+            }
             for (n, v) in names.iter().zip(vs_data) {
                 out.push((format!("rmse_{n}_deg"), v));
             }
+            out.push(("fit_to_noise".to_string(), ratio));
             for (n, v) in names.iter().zip(vs_truth) {
                 out.push((format!("rmse_truth_{n}_deg"), v));
             }

@@ -224,6 +224,8 @@ fn squat_to_stand_case_reports_weights_and_joint_rmse_and_restarts() {
         assert!(v.is_finite() && v >= 0.0, "{j}: {v}");
         assert!(s[format!("rmse_truth_{j}_deg")].as_f64().is_some());
     }
+    let fit = s["fit_to_noise"].as_f64().unwrap();
+    assert!(fit.is_finite() && fit > 0.5, "fit_to_noise {fit}");
     assert_eq!(lines(&run.join("history.csv")), 5);
     let again = upright(&args);
     assert!(again.status.success());
