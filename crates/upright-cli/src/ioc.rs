@@ -14,8 +14,6 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use upright_ioc::bilevel::{run as run_bilevel, BilevelResult, LowerLevel};
 use upright_ioc::general::{weight_error, GeneralCase};
 use upright_ioc::study::{GeneralStudy, UpperLevel};
@@ -370,49 +368,34 @@ fn run_case<L: LowerLevel>(args: &IocArgs, c: &Case<'_, L>) -> Result<ExitCode, 
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let jobs = args.jobs.unwrap_or(cores).clamp(1, seeds.len().max(1));
     let start = std::time::Instant::now();
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Result<SeedResult, String>>> = Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..jobs {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                let Some(&seed) = seeds.get(i) else { break };
-                let mut settings = study.run_settings(seed, kind, args.budget);
-                settings.progress = !args.quiet;
-                settings.label = format!("seed {seed}: ");
-                let hist = history_of(seed);
-                let r = run_bilevel(case, &settings, Some(&hist))
-                    .map_err(|e| format!("history {}: {e}", hist.display()))
-                    .map(|result| {
-                        let error = weight_error(&result.best_weights, &truth);
-                        if !args.quiet {
-                            eprintln!(
-                                "seed {seed}: w = {:.4?}  e_r = {error:.4}  {} solves in {:.1} s",
-                                result.best_weights,
-                                result.history.len(),
-                                result.seconds
-                            );
-                        }
-                        let extra = (c.extra)(&result);
-                        SeedResult {
-                            seed,
-                            result,
-                            error,
-                            extra,
-                        }
-                    });
-                if let Ok(mut v) = results.lock() {
-                    v.push(r);
-                }
-            });
+    let run_seed = |&seed: &u64| -> Result<SeedResult, String> {
+        let mut settings = study.run_settings(seed, kind, args.budget);
+        settings.progress = !args.quiet;
+        settings.label = format!("seed {seed}: ");
+        let hist = history_of(seed);
+        let result = run_bilevel(case, &settings, Some(&hist))
+            .map_err(|e| format!("history {}: {e}", hist.display()))?;
+        let error = weight_error(&result.best_weights, &truth);
+        if !args.quiet {
+            eprintln!(
+                "seed {seed}: w = {:.4?}  e_r = {error:.4}  {} solves in {:.1} s",
+                result.best_weights,
+                result.history.len(),
+                result.seconds
+            );
         }
-    });
+        let extra = (c.extra)(&result);
+        Ok(SeedResult {
+            seed,
+            result,
+            error,
+            extra,
+        })
+    };
+    let done = upright_ioc::parallel::map(&seeds, jobs, &run_seed)
+        .into_iter()
+        .collect::<Result<Vec<_>, String>>()?;
     let wall = start.elapsed().as_secs_f64();
-    let mut done = Vec::new();
-    for r in results.into_inner().map_err(|_| "a seed's run panicked")? {
-        done.push(r?);
-    }
-    done.sort_by_key(|r| r.seed);
     if single {
         let r = done.first().ok_or("no seed ran")?;
         let summary = r.summary(optimizer, &truth);

@@ -191,7 +191,7 @@ where
             })
         })
         .collect();
-    let results = parallel_map(&points, jobs.max(1), &|p: &Vec<f64>| residual(p));
+    let results = crate::parallel::map(&points, jobs.max(1), &|p: &Vec<f64>| residual(p));
     let mut values = Vec::with_capacity(points.len());
     for (p, r) in points.iter().zip(results) {
         values.push(r.map_err(|e| format!("residual at weights {p:?}: {e}"))?);
@@ -244,35 +244,6 @@ where
         step,
         directions,
     })
-}
-
-/// `f` over `items` on up to `jobs` threads, results in item order.
-fn parallel_map<T: Sync, R: Send, F: Fn(&T) -> R + Sync>(
-    items: &[T],
-    jobs: usize,
-    f: &F,
-) -> Vec<R> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let slots: Vec<std::sync::Mutex<Option<R>>> =
-        items.iter().map(|_| Default::default()).collect();
-    std::thread::scope(|s| {
-        for _ in 0..jobs.min(items.len()) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(item) = items.get(i) else { break };
-                let r = f(item);
-                *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(r);
-            });
-        }
-    });
-    slots
-        .into_iter()
-        .map(|m| {
-            m.into_inner()
-                .unwrap_or_else(|e| e.into_inner())
-                .expect("every item is mapped")
-        })
-        .collect()
 }
 
 #[cfg(test)]

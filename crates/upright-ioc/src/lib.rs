@@ -28,6 +28,7 @@ pub mod identifiability;
 mod linalg;
 pub mod nelder_mead;
 pub mod optimizer;
+pub mod parallel;
 pub mod pso;
 pub mod rng;
 pub mod simplex;

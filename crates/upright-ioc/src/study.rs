@@ -221,21 +221,6 @@ impl GeneralStudy {
         }
         t
     }
-
-    /// The optimiser settings with `kind` overriding the study's choice when given.
-    pub fn optimizer(&self, kind: Option<OptimizerKind>) -> OptimizerSettings {
-        self.upper_level().optimizer(kind)
-    }
-
-    /// The settings of one run with `seed` (see [`UpperLevel::run_settings`]).
-    pub fn run_settings(
-        &self,
-        seed: u64,
-        kind: Option<OptimizerKind>,
-        budget: Option<usize>,
-    ) -> BilevelSettings {
-        self.upper_level().run_settings(seed, kind, budget)
-    }
 }
 
 /// The upper-level tables every inverse-optimal-control study file shares (`[upper]`,
@@ -358,20 +343,26 @@ mod tests {
     fn budgets_follow_the_optimizer_and_the_override() {
         let s = study();
         assert!(s.validate().is_ok());
-        assert_eq!(s.run_settings(1, None, None).budget, 100);
+        assert_eq!(s.upper_level().run_settings(1, None, None).budget, 100);
         assert_eq!(
-            s.run_settings(1, Some(OptimizerKind::Pso), None).budget,
+            s.upper_level()
+                .run_settings(1, Some(OptimizerKind::Pso), None)
+                .budget,
             4000
         );
         assert_eq!(
-            s.run_settings(1, Some(OptimizerKind::Ga), None).budget,
+            s.upper_level()
+                .run_settings(1, Some(OptimizerKind::Ga), None)
+                .budget,
             5600
         );
         assert_eq!(
-            s.run_settings(1, Some(OptimizerKind::Ga), Some(7)).budget,
+            s.upper_level()
+                .run_settings(1, Some(OptimizerKind::Ga), Some(7))
+                .budget,
             7
         );
-        let r = s.run_settings(5, None, None);
+        let r = s.upper_level().run_settings(5, None, None);
         assert_eq!(r.seed, 5);
         assert_eq!(
             r.optimizer.bayes.acquisition,
