@@ -46,6 +46,7 @@ pub mod coordinate;
 pub mod coupler;
 pub mod dynamics;
 pub mod error;
+pub mod expression;
 pub mod force;
 pub mod function;
 pub mod joint;
