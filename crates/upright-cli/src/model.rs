@@ -136,6 +136,9 @@ fn print_summary(s: &ModelSummary) {
             f.acts_on,
             if f.applied { "" } else { "(not applied)" }
         );
+        if let Some(e) = &f.expression {
+            println!("      generalized force = {e}");
+        }
     }
     println!("contact pairs (friction {:?}):", s.friction);
     for c in &s.contacts {

@@ -4,8 +4,8 @@ use crate::body::Body;
 use crate::coordinate::Coordinate;
 use crate::coupler::Coupler;
 use crate::force::{
-    ContactHalfSpace, ContactSphere, CoordinateActuator, CoordinateLimitForce, FrictionModel,
-    SmoothContact, SpringGeneralizedForce,
+    ContactHalfSpace, ContactSphere, CoordinateActuator, CoordinateLimitForce,
+    ExpressionBasedCoordinateForce, FrictionModel, SmoothContact, SpringGeneralizedForce,
 };
 use crate::joint::Joint;
 use crate::math::Vec3;
@@ -51,6 +51,8 @@ pub struct Model {
     pub springs: Vec<SpringGeneralizedForce>,
     /// Coordinate limit forces.
     pub limit_forces: Vec<CoordinateLimitForce>,
+    /// Coordinate forces given by a formula in the coordinate's value and speed.
+    pub expression_forces: Vec<ExpressionBasedCoordinateForce>,
     /// Contact spheres.
     pub spheres: Vec<ContactSphere>,
     /// Contact half-spaces.

@@ -1,4 +1,5 @@
-//! Generalised forces applied directly to coordinates: actuators, springs, limits.
+//! Generalised forces applied directly to coordinates: actuators, springs, limits,
+//! formulas.
 
 use super::coupled::FullState;
 use crate::model::Model;
@@ -11,7 +12,7 @@ pub struct ForceSet {
     pub gravity: bool,
     /// Contact pairs.
     pub contact: bool,
-    /// Passive coordinate forces (springs, limit forces).
+    /// Passive coordinate forces (springs, limit forces, expression-based forces).
     pub passive: bool,
 }
 
@@ -66,6 +67,9 @@ pub(crate) fn subtract_coordinate_forces<S: Scalar>(
         }
         for l in &model.limit_forces {
             tau[l.coordinate] -= l.force(state.q[l.coordinate], state.qd[l.coordinate]);
+        }
+        for e in &model.expression_forces {
+            tau[e.coordinate] -= e.force(state.q[e.coordinate], state.qd[e.coordinate]);
         }
     }
     if let Some(u) = controls {

@@ -4,7 +4,7 @@
 //! Backward pass: each body's inertial wrench minus gravity and contact forces, summed
 //! over its subtree about the ground origin, is projected on the partial velocities of
 //! the joint above it. Generalised forces applied to coordinates (springs, limits,
-//! actuators) are then subtracted, so the result is what an actuator on each coordinate
+//! expression-based forces, actuators) are then subtracted, so the result is what an actuator on each coordinate
 //! must add to produce the accelerations (OpenSim's `InverseDynamicsSolver`).
 
 use super::applied::{subtract_coordinate_forces, ForceSet};

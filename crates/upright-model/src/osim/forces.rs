@@ -1,11 +1,13 @@
 //! Coordinate forces: `CoordinateActuator`, `SpringGeneralizedForce`,
-//! `CoordinateLimitForce`, and the contact force pair `SmoothSphereHalfSpaceForce`.
+//! `CoordinateLimitForce`, `ExpressionBasedCoordinateForce`, and the contact force pair
+//! `SmoothSphereHalfSpaceForce`.
 
 use super::tree::Lookup;
-use super::xml::{name_of, Ctx};
+use super::xml::{name_of, text_of, Ctx};
 use crate::error::Result;
 use crate::force::{
-    ContactLaw, CoordinateActuator, CoordinateLimitForce, SmoothContact, SpringGeneralizedForce,
+    ContactLaw, CoordinateActuator, CoordinateLimitForce, ExpressionBasedCoordinateForce,
+    SmoothContact, SpringGeneralizedForce,
 };
 use roxmltree::Node;
 
@@ -16,6 +18,7 @@ pub(crate) fn is_force(tag: &str) -> bool {
         "CoordinateActuator"
             | "SpringGeneralizedForce"
             | "CoordinateLimitForce"
+            | "ExpressionBasedCoordinateForce"
             | "SmoothSphereHalfSpaceForce"
     )
 }
@@ -25,6 +28,7 @@ pub(crate) enum ParsedForce {
     Actuator(CoordinateActuator),
     Spring(SpringGeneralizedForce),
     Limit(CoordinateLimitForce),
+    Expression(ExpressionBasedCoordinateForce),
     Contact(SmoothContact),
 }
 
@@ -75,6 +79,14 @@ pub(crate) fn parse_force(ctx: &Ctx, look: &Lookup, n: Node) -> Result<Option<Pa
                 damping: ctx.nonneg_or(n, "damping", 0.001)? / w,
                 transition,
             })
+        }
+        "ExpressionBasedCoordinateForce" => {
+            let coordinate = look.coordinate(ctx, n, ctx.str_req(n, "coordinate")?)?;
+            // OpenSim's default formula is "0.0".
+            let text = text_of(n, "expression").unwrap_or("0.0");
+            let force = ExpressionBasedCoordinateForce::new(name, coordinate, text)
+                .map_err(|e| ctx.invalid(n, "expression", text, &e.to_string()))?;
+            ParsedForce::Expression(force)
         }
         _ => {
             let sphere = look.sphere(ctx, n, ctx.str_req(n, "socket_sphere")?)?;

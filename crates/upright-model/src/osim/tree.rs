@@ -310,6 +310,7 @@ pub(crate) fn build<'a, 'input>(
     }
     let (mut actuators, mut springs, mut limit_forces, mut contacts, mut muscles) =
         (vec![], vec![], vec![], vec![], vec![]);
+    let mut expression_forces = vec![];
     for &f in &parts.forces {
         if is_muscle(f.tag_name().name()) {
             if let Some(m) = parse_muscle(ctx, &look, f)? {
@@ -321,6 +322,7 @@ pub(crate) fn build<'a, 'input>(
             Some(ParsedForce::Actuator(a)) => actuators.push(a),
             Some(ParsedForce::Spring(s)) => springs.push(s),
             Some(ParsedForce::Limit(l)) => limit_forces.push(l),
+            Some(ParsedForce::Expression(e)) => expression_forces.push(e),
             Some(ParsedForce::Contact(c)) => contacts.push(c),
             None => {}
         }
@@ -336,6 +338,7 @@ pub(crate) fn build<'a, 'input>(
         actuators,
         springs,
         limit_forces,
+        expression_forces,
         spheres,
         half_spaces,
         contacts,

@@ -73,6 +73,9 @@ pub struct ForceInfo {
     pub acts_on: String,
     /// Whether upright applies it (muscles: not yet).
     pub applied: bool,
+    /// The formula of an `ExpressionBasedCoordinateForce` (absent for other forces).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expression: Option<String>,
 }
 
 /// A contact pair.
@@ -167,6 +170,7 @@ pub fn summary(m: &Model) -> ModelSummary {
             kind: "SpringGeneralizedForce".into(),
             acts_on: cname(s.coordinate),
             applied: true,
+            expression: None,
         });
     }
     for l in &m.limit_forces {
@@ -175,6 +179,16 @@ pub fn summary(m: &Model) -> ModelSummary {
             kind: "CoordinateLimitForce".into(),
             acts_on: cname(l.coordinate),
             applied: true,
+            expression: None,
+        });
+    }
+    for e in &m.expression_forces {
+        forces.push(ForceInfo {
+            name: e.name.clone(),
+            kind: "ExpressionBasedCoordinateForce".into(),
+            acts_on: cname(e.coordinate),
+            applied: true,
+            expression: Some(e.expression().text().to_string()),
         });
     }
     for mu in &m.muscles {
@@ -187,6 +201,7 @@ pub fn summary(m: &Model) -> ModelSummary {
                 mu.path.wraps.len()
             ),
             applied: false,
+            expression: None,
         });
     }
     let mut notes = Vec::new();
