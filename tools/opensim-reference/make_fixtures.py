@@ -11,7 +11,8 @@ models/) it draws random states within the coordinate ranges and records, per st
 total mass, centre of mass position and velocity, body origins in ground, generalised
 forces from OpenSim's InverseDynamicsSolver (gravity and passive forces only, and with the
 contact forces as well), the mass matrix, each contact pair's force on its sphere, and
-the values of coupled (dependent) coordinates. Muscles are disabled: upright's muscles
+the values of coupled (dependent) coordinates, and the value of each
+ExpressionBasedCoordinateForce's formula. Muscles are disabled: upright's muscles
 apply no force yet. Output: crates/upright-model/tests/fixtures/<model>.json.
 
 When the model has a pelvis_ty coordinate and contact, half of the states set pelvis_ty so
@@ -45,7 +46,21 @@ def model_files():
         files.append((name, os.path.join(REPO, "models", name + ".osim")))
     # Synthetic 3-D model exercising every joint, function and force type upright reads.
     files.append(("verification", os.path.join(OUT, "verification.osim")))
+    # The same with ExpressionBasedCoordinateForces (nonlinear formulas in q and qdot).
+    files.append(("expression", os.path.join(OUT, "expression.osim")))
     return [(label, path) for label, path in files if os.path.exists(path)]
+
+
+# Models added after the first fixtures draw from a generator of their own (seeded with
+# SEED and their label), so that adding one changes no other fixture: the others share
+# one generator in the order of model_files().
+OWN_GENERATOR = {"expression"}
+
+
+def expression_forces(model):
+    return components_of(
+        model, "ExpressionBasedCoordinateForce", osim.ExpressionBasedCoordinateForce.safeDownCast
+    )
 
 
 def vec3(v):
@@ -204,6 +219,10 @@ def sample(model, label, path, rng):
             rec = p.getRecordValues(state)
             forces[p.getName()] = [rec.get(0), rec.get(1), rec.get(2)]
         entry["contact_forces"] = forces
+        # Each enabled formula's value (Lepton's evaluation of the expression).
+        formulas = [f for f in expression_forces(model) if f.get_appliesForce()]
+        if formulas:
+            entry["expression_forces"] = {f.getName(): f.calcExpressionForce(state) for f in formulas}
         for p in pairs:
             p.setAppliesForce(state, False)
         model.realizeVelocity(state)
@@ -228,7 +247,13 @@ def sample(model, label, path, rng):
         "contact_record_labels": [labels.get(i) for i in range(3)] if labels else [],
         "notes": "id_*: InverseDynamicsSolver.solve (constraints ignored; muscles disabled). "
         "mass_matrix: SimbodyMatterSubsystem.calcM, rows/columns in mobility_order. "
-        "contact_forces: first three record values (force on the sphere body, ground).",
+        "contact_forces: first three record values (force on the sphere body, ground)."
+        + (
+            " expression_forces: ExpressionBasedCoordinateForce.calcExpressionForce of each "
+            "enabled one."
+            if expression_forces(model)
+            else ""
+        ),
         "states": states,
     }
 
@@ -239,7 +264,8 @@ def main():
     rng = random.Random(SEED)
     for label, path in model_files():
         model = osim.Model(path)
-        data = sample(model, label, path, rng)
+        gen = random.Random(f"{SEED}:{label}") if label in OWN_GENERATOR else rng
+        data = sample(model, label, path, gen)
         out = os.path.join(OUT, label + ".json")
         with open(out, "w") as fh:
             json.dump(data, fh, indent=1)

@@ -1,9 +1,10 @@
 //! Comparison with OpenSim 4.6 itself: fixtures made by
 //! `tools/opensim-reference/make_fixtures.py` (see that script for what each holds).
 //!
-//! Every quantity is compared with a relative tolerance of 1e-9, relative to the largest
-//! magnitude of the quantity's vector (so that exact zeros, e.g. out-of-plane components,
-//! are compared on the scale of their vector).
+//! Every quantity is compared with a relative tolerance of 1e-9 (1e-10 for the
+//! expression-force model), relative to the largest magnitude of the quantity's vector (so
+//! that exact zeros, e.g. out-of-plane components, are compared on the scale of their
+//! vector).
 
 mod common;
 
@@ -37,6 +38,7 @@ fn nums(v: &Value) -> Vec<f64> {
 }
 
 struct Report {
+    rtol: f64,
     worst: Vec<(String, f64)>,
 }
 
@@ -44,7 +46,7 @@ impl Report {
     fn check(&mut self, what: &str, state: usize, ours: &[f64], theirs: &[f64]) {
         let e = rel_err(ours, theirs);
         assert!(
-            e <= RTOL,
+            e <= self.rtol,
             "{what} state {state}: relative error {e:e}\n ours   {ours:?}\n theirs {theirs:?}"
         );
         match self.worst.iter_mut().find(|(w, _)| w == what) {
@@ -73,11 +75,18 @@ fn load(path: &Path) -> Option<(Model, Value)> {
 }
 
 fn compare(fixture: &str) {
+    compare_within(fixture, RTOL);
+}
+
+fn compare_within(fixture: &str, rtol: f64) {
     let path = common::fixtures().join(fixture);
     let Some((model, data)) = load(&path) else {
         return;
     };
-    let mut rep = Report { worst: Vec::new() };
+    let mut rep = Report {
+        rtol,
+        worst: Vec::new(),
+    };
     let total = data["total_mass"].as_f64().expect("mass");
     assert!(
         (model.total_mass() - total).abs() <= RTOL * total,
@@ -115,6 +124,19 @@ fn compare(fixture: &str) {
                 &[fs.q[c]],
                 &[v.as_f64().expect("number")],
             );
+        }
+        // Each formula's value, as Lepton evaluates it.
+        if let Some(values) = st.get("expression_forces").and_then(Value::as_object) {
+            assert_eq!(values.len(), model.expression_forces.len());
+            for (name, v) in values {
+                let f = model
+                    .expression_forces
+                    .iter()
+                    .find(|f| &f.name == name)
+                    .unwrap_or_else(|| panic!("expression force {name}"));
+                let ours = f.force(fs.q[f.coordinate], fs.qd[f.coordinate]);
+                rep.check("formula value", k, &[ours], &[v.as_f64().expect("number")]);
+            }
         }
         // Kinematics.
         let kin = kinematics(&model, &q, &u, &udot);
@@ -232,4 +254,12 @@ fn sts_amputee_right_matches_opensim() {
 #[test]
 fn verification_model_matches_opensim() {
     compare("verification.json");
+}
+
+/// The verification model with `ExpressionBasedCoordinateForce`s (nonlinear formulas in q
+/// and qdot using every Lepton function, on rotational, translational and coupled
+/// coordinates; one with subexpressions; one disabled), at 1e-10.
+#[test]
+fn expression_forces_match_opensim() {
+    compare_within("expression.json", 1e-10);
 }
