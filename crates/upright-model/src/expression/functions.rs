@@ -187,14 +187,16 @@ pub(crate) fn unary<S: Scalar>(f: Unary, x: S) -> S {
 /// `x^c` for a constant `c`: an integer power by `powi`, another by `powf` (NaN for a
 /// negative base, as `std::pow`), with the value and finite derivatives kept at `x = 0`.
 pub(crate) fn pow_constant<S: Scalar>(x: S, c: f64) -> S {
-    if let Some(n) = integer(c) {
-        return x.powi(n);
-    }
     let a = x.re();
-    if a != 0.0 || S::NDERIV == 0 {
-        return x.powf(c);
+    let n = integer(c);
+    if a != 0.0 || S::NDERIV == 0 || n.is_some_and(|n| n >= 0) {
+        return match n {
+            Some(n) => x.powi(n),
+            None => x.powf(c),
+        };
     }
-    // At 0 powf's derivatives are 0·∞; the falling factorials c (c-1) ... 0^(c-k) instead.
+    // At 0 the dual powi and powf compute 0·∞ (NaN, even for the value of 0^-2); the
+    // falling factorials c (c-1) ... 0^(c-k) instead.
     let mut falling = 1.0;
     lift(x, a.powf(c), |k| {
         falling *= c - (k - 1) as f64;
