@@ -204,9 +204,11 @@ pub(crate) fn pow_constant<S: Scalar>(x: S, c: f64) -> S {
     })
 }
 
-/// `c` as an `i32` if it is an integer that fits.
+/// `c` as an `i32` if it is an integer of at most 1000 in magnitude (the dual numbers'
+/// `powi` computes `n (n - 1)` in `i32`; larger powers go through `powf`, which gives
+/// the same values).
 pub(crate) fn integer(c: f64) -> Option<i32> {
-    (c.fract() == 0.0 && c.abs() <= f64::from(i32::MAX)).then_some(c as i32)
+    (c.fract() == 0.0 && c.abs() <= 1000.0).then_some(c as i32)
 }
 
 /// `x^y` for two non-constant arguments: `exp(y ln x)` for `x > 0`; otherwise the power

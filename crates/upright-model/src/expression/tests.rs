@@ -65,6 +65,18 @@ fn precedence_and_associativity() {
             "{text}: {got} != {want}"
         );
     }
+    // Large integer powers (dual powi would overflow its i32 arithmetic).
+    for text in ["-q^222222222", "q^-3000000000", "(-q)^1001"] {
+        let e = Expression::parse(text, &QV).unwrap_or_else(|e| panic!("{e}"));
+        let want: f64 = e.eval(&[0.999, 0.0]);
+        let d = hyper(&e, 0.999);
+        assert!(
+            (d.re - want).abs() <= 1e-13 * want.abs() || d.re == want,
+            "{text}: {} vs {want}",
+            d.re
+        );
+    }
+    assert_eq!(value("(-2)^1001", 0.0, 0.0), -(2f64.powi(1001)));
     assert!(value("qdot^0.5", 0.3, -0.7).is_nan());
     assert!(value("(q-1)^qdot", 0.3, -0.7).is_nan());
     assert_eq!(value("1/0", 0.3, -0.7), f64::INFINITY);
