@@ -3,24 +3,16 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod dynamics_taylor;
-pub mod guess;
 pub mod ioc_squat;
-pub mod muscle_driven;
-pub mod muscle_goals;
 pub mod muscle_predict;
 pub mod muscle_results;
 pub mod output;
-pub mod path_taylor;
-pub mod point_cache;
 pub mod predict;
 mod prepare_common;
 pub mod process;
 pub mod report;
 pub mod results;
-pub mod static_posture;
 pub mod static_results;
 pub mod study;
 pub mod sweep_run;
 pub mod sweep_table;
-pub mod torque_driven;

@@ -1,15 +1,13 @@
 //! A study turned into a solvable torque-driven prediction: parameters applied, model
 //! changed, end postures found, problem transcribed, first guess built.
 
-use crate::guess::{place_centroid, planted_interpolation, sphere_centroid};
-use crate::prepare_common::{coordinate_bound, dof, solve_from_guess, with_parameters};
-use crate::study::{solve_posture, Constraint, Goal, Study};
-use crate::torque_driven::{Task, TorqueDriven};
+use crate::prepare_common::{dof, solve_from_guess, with_parameters};
+use crate::study::{solve_posture, Study};
 use upright_model::{read_file, Model, ReadOptions};
-use upright_ocp::{
-    Bounds, MidpointControls, Ocp, Progress, Solution, SolverSettings, Trajectory, Transcription,
-    TranscriptionSettings,
-};
+use upright_ocp::{Ocp, Progress, Solution, SolverSettings, Trajectory, Transcription};
+use upright_problem::formulation::torque::TorqueDriven;
+use upright_problem::guess::{place_centroid, planted_interpolation, sphere_centroid};
+use upright_problem::{Formulation, FormulationKind, Requests, Statics, Task};
 
 /// Everything needed to solve one prediction and write its results.
 pub struct Prepared {
@@ -35,6 +33,9 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
     let (file, study) = with_parameters(study, parameters)?;
     let (task_spec, mesh) = study.check_prediction()?;
     let (task_spec, mesh) = (task_spec.clone(), mesh.clone());
+    FormulationKind::Torque
+        .check_fit(&study.goals, &study.constraints)
+        .map_err(|e| format!("{file}: {e}"))?;
     let model_path = study.model_path();
     let mut model = read_file(&model_path, ReadOptions::default()).map_err(|e| e.to_string())?;
     if let Some(p) = &study.prosthesis {
@@ -51,37 +52,9 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
         .iter()
         .map(|n| dof(&model, n, &format!("{file}: task.free_at_end")))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut sphere_bounds = Vec::new();
-    let mut coordinate_bounds = Vec::new();
-    for (i, c) in study.constraints.iter().enumerate() {
-        match c {
-            Constraint::ContactForce { spheres, min, max } => {
-                for s in spheres {
-                    sphere_bounds.push((s.clone(), Bounds::new(*min, *max)));
-                }
-            }
-            Constraint::CoordinateBounds {
-                coordinate,
-                min,
-                max,
-            } => {
-                let key = format!("{file}: constraints[{i}]");
-                let range = |d: usize| {
-                    let r = model.coordinates[model.dofs()[d]].range;
-                    Bounds::new(r[0], r[1])
-                };
-                let bound =
-                    coordinate_bound(&model, coordinate, (min.as_ref(), max.as_ref()), &range, &key)?;
-                coordinate_bounds.push(bound);
-            }
-            other => {
-                return Err(format!(
-                    "{file}: constraints[{i}] ({}) needs a muscle-driven model ([muscles] section); a torque-driven prediction accepts: contact-force, coordinate-bounds",
-                    other.type_name()
-                ))
-            }
-        }
-    }
+    let requests =
+        Requests::gather(&model, &study.constraints).map_err(|e| format!("{file}: {e}"))?;
+    let sphere_bounds = &requests.sphere_forces;
     let planted_names: Vec<String> = if task_spec.planted.is_empty() {
         sphere_bounds.iter().map(|(n, _)| n.clone()).collect()
     } else {
@@ -121,30 +94,7 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
         }
     }
 
-    let mut weights = (0.0, 0.0);
-    let mut actuator_weights = Vec::new();
-    let mut exponent = 2.0;
-    for g in &study.goals {
-        match g {
-            Goal::ControlEffort {
-                weight,
-                exponent: p,
-                weights: w,
-            } => {
-                weights.0 += weight;
-                exponent = *p;
-                actuator_weights = w.iter().map(|(k, v)| (k.clone(), *v)).collect();
-            }
-            Goal::SquaredAccelerations { .. } => weights.1 += g.factor(),
-            other => {
-                return Err(format!(
-                    "{file}: goal `{}` needs a muscle-driven model ([muscles] section); a torque-driven prediction accepts: control-effort, squared-accelerations",
-                    other.type_name()
-                ))
-            }
-        }
-    }
-    let functions = TorqueDriven::new(model.clone(), &sphere_bounds, &actuator_weights, exponent)
+    let functions = TorqueDriven::new(model.clone(), &requests, &study.goals)
         .map_err(|e| format!("{file}: {e}"))?;
     let (dmin, dmax, dguess) = task_spec
         .duration
@@ -155,14 +105,13 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
         q_start: q_start.clone(),
         q_end: q_end.clone(),
         free_at_end,
-        coordinate_bounds,
+        coordinate_bounds: requests.coordinate_bounds.clone(),
         max_acceleration: task_spec.max_acceleration,
-        weights,
+        statics: Statics::default(),
+        guess_activation: task_spec.guess_activation,
     };
     let spec = functions.spec(&task);
-    let mut ts = TranscriptionSettings::new(mesh.scheme(), mesh.intervals);
-    ts.midpoint_controls = MidpointControls::Free;
-    ts.path_constraints_at_midpoints = true;
+    let ts = functions.transcription_settings(mesh.scheme(), mesh.intervals);
     let model = functions.model().clone();
     let ocp = Ocp::new(spec, functions.clone()).map_err(|e| format!("{file}: {e}"))?;
     let transcription = Transcription::new(ocp, ts).map_err(|e| format!("{file}: {e}"))?;
@@ -196,7 +145,7 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
         fractions.push(f);
     }
     let times: Vec<f64> = fractions.iter().map(|f| f * dguess).collect();
-    let guess = functions.guess(&times, &qs);
+    let guess = functions.guess(&task, &times, &qs);
     let settings = study.solver.settings();
     Ok(Prepared {
         parameters: parameters.to_vec(),

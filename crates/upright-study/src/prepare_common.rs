@@ -1,11 +1,10 @@
 //! What the torque- and muscle-driven preparations share: a study with its parameters
-//! applied, a `coordinate-bounds` constraint read against the model, and a solve from the
-//! first guess.
+//! applied, a coordinate looked up by name, and a solve from the first guess.
 
-use crate::study::{Quantity, Study};
+use crate::study::Study;
 use upright_model::Model;
 use upright_ocp::{
-    Bounds, NlpStart, OcpFunctions, Progress, Solution, SolverSettings, Trajectory, Transcription,
+    NlpStart, OcpFunctions, Progress, Solution, SolverSettings, Trajectory, Transcription,
 };
 
 /// `study` with `parameters` (name, SI value) applied, and its file name for messages.
@@ -33,25 +32,6 @@ pub(crate) fn dof(model: &Model, name: &str, key: &str) -> Result<usize, String>
             model.dof_names().join(", ")
         )
     })
-}
-
-/// The coordinate and bounds of a `coordinate-bounds` constraint: `min` and `max` in SI
-/// units, each side not given taken from `current(d)` (the coordinate's bounds so far).
-/// Messages start with `key`.
-pub(crate) fn coordinate_bound(
-    model: &Model,
-    coordinate: &str,
-    (min, max): (Option<&Quantity>, Option<&Quantity>),
-    current: &dyn Fn(usize) -> Bounds,
-    key: &str,
-) -> Result<(usize, Bounds), String> {
-    let d = dof(model, coordinate, key)?;
-    let b = current(d);
-    let lo = min.map(|q| q.si("min")).transpose();
-    let hi = max.map(|q| q.si("max")).transpose();
-    let lo = lo.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.lower);
-    let hi = hi.map_err(|e| format!("{key}: {e}"))?.unwrap_or(b.upper);
-    Ok((d, Bounds::new(lo, hi)))
 }
 
 /// Solves `t` from `guess`, or from `start` (e.g. a neighbouring problem's trajectory;

@@ -3,12 +3,12 @@
 //! [`crate::static_posture`]), as `static.json`.
 
 use crate::muscle_predict::prepare_muscle;
-use crate::static_posture::StaticPosture;
 use crate::study::Study;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 use upright_model::coordinate::MotionType;
+use upright_problem::static_posture::StaticPosture;
 
 /// Which end of the study's task to hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

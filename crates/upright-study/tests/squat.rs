@@ -256,8 +256,9 @@ fn profile_one_point() {
     use std::time::Instant;
     use upright_model::dynamics::{inverse_dynamics, ForceSet};
     use upright_ocp::{OcpFunctions, Point};
+    use upright_problem::path_taylor::PathTaylor;
+    use upright_problem::Formulation;
     use upright_scalar::num_dual::HyperDualSVec64;
-    use upright_study::path_taylor::PathTaylor;
     if !shared_model_present() {
         return;
     }
@@ -337,7 +338,7 @@ fn profile_one_point() {
 fn static_postures_hold_squat_and_standing() {
     use upright_model::dynamics::{inverse_dynamics, ForceSet};
     use upright_model::path::PathValues;
-    use upright_study::static_posture::StaticPosture;
+    use upright_problem::static_posture::StaticPosture;
     if !shared_model_present() {
         return;
     }

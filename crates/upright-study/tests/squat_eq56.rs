@@ -29,7 +29,10 @@ fn eq56_study_holds_its_end_conditions_and_reports_its_goals() {
     let mut study = Study::read(&repo("studies/squat_to_stand_eq56.toml")).unwrap();
     study.mesh.as_mut().unwrap().intervals = 8;
     let p = prepare_muscle(&study, &[]).unwrap();
-    assert_eq!(p.statics.len(), 2, "static postures at both ends");
+    let (start, end) = (&p.task.statics.start, &p.task.statics.end);
+    let (Some(start), Some(end)) = (start, end) else {
+        panic!("static postures at both ends");
+    };
     let sol = p.solve(None, None).unwrap();
     assert!(sol.converged(), "{} after {}", sol.status, sol.iterations);
     let tr = sol.trajectory().unwrap();
@@ -38,10 +41,7 @@ fn eq56_study_holds_its_end_conditions_and_reports_its_goals() {
     let compliant = p.functions.compliant();
     assert_eq!(compliant.len(), nm);
     let last = tr.states.len() - 1;
-    for (label, row, stat) in [
-        ("start", 0, &p.statics[0].1),
-        ("end", last, &p.statics[1].1),
-    ] {
+    for (label, row, stat) in [("start", 0, start), ("end", last, end)] {
         for (j, &k) in compliant.iter().enumerate() {
             let f = tr.states[row][2 * n + nm + j];
             let want = stat.normalized_tendon_forces[k];

@@ -15,7 +15,6 @@ use super::data::{
     Noise, Recording,
 };
 use super::study::SquatIocStudy;
-use crate::muscle_driven::{MuscleDriven, MuscleTask};
 use crate::muscle_predict::prepare_muscle;
 use crate::study::Study;
 use upright_ioc::bilevel::{LowerLevel, LowerOutcome};
@@ -24,6 +23,8 @@ use upright_ocp::{
     NlpStart, Ocp, Parallelism, Solution, SolverSettings, Trajectory, Transcription,
     TranscriptionSettings,
 };
+use upright_problem::formulation::muscle::MuscleDriven;
+use upright_problem::{Formulation, Task};
 
 /// Points of normalised time the loss compares.
 pub const POINTS: usize = 101;
@@ -32,26 +33,26 @@ pub const POINTS: usize = 101;
 #[derive(Debug, Clone)]
 struct Predictor {
     functions: MuscleDriven,
-    task: MuscleTask,
+    task: Task,
     transcription: TranscriptionSettings,
     solver: SolverSettings,
     guess: Trajectory,
-    /// Goal names and scales, in weight order.
-    goals: Vec<(String, f64)>,
+    /// Goal names, in weight order.
+    goals: Vec<String>,
     /// Coordinates of the model.
     ndof: usize,
 }
 
 impl Predictor {
     fn predict(&self, weights: &[f64], warm: Option<&NlpStart>) -> Result<Solution, String> {
-        let mut task = self.task.clone();
-        task.goal_factors = weights
+        let factors: Vec<f64> = weights
             .iter()
-            .zip(&self.goals)
-            .map(|(w, (_, s))| w * s)
+            .zip(self.functions.goals())
+            .map(|(&w, g)| g.factor_with(w))
             .collect();
-        let spec = self.functions.spec(&task);
-        let ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
+        let spec = self.functions.spec(&self.task);
+        let mut ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
+        ocp.set_weights(&factors, &[]).map_err(|e| e.to_string())?;
         let t = Transcription::new(ocp, self.transcription.clone()).map_err(|e| e.to_string())?;
         match warm {
             Some(w) => t.solve_from(w, &self.solver, None, 0.0),
@@ -200,11 +201,7 @@ impl SquatCase {
             transcription: ts,
             solver,
             guess: p.guess.clone(),
-            goals: study
-                .goals
-                .iter()
-                .map(|g| (g.name().to_string(), g.scale()))
-                .collect(),
+            goals: study.goals.iter().map(|g| g.name().to_string()).collect(),
             ndof: n,
         };
         let sol = predictor
@@ -278,11 +275,7 @@ impl SquatCase {
 
     /// The goal names, in weight order.
     pub fn goal_names(&self) -> Vec<String> {
-        self.predictor
-            .goals
-            .iter()
-            .map(|(n, _)| n.clone())
-            .collect()
+        self.predictor.goals.clone()
     }
 
     /// The coordinate names, in angle order.

@@ -3,9 +3,9 @@
 //! with the feet kept planted in between.
 
 use super::posture::PostureSpec;
-use super::value::Quantity;
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use upright_problem::Quantity;
 
 /// An intermediate posture at a fraction of the motion.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -7,9 +7,7 @@
 //! sweep. Unknown keys are errors naming the key and its line; bad values are errors
 //! naming the key and what is accepted ([`Study::check`]).
 
-mod constraints;
 mod first_guess;
-mod goals;
 mod mesh;
 mod muscles;
 mod posture;
@@ -17,11 +15,8 @@ mod prosthesis;
 mod solver;
 mod sweep;
 mod task;
-mod value;
 
-pub use constraints::{Constraint, Ends};
 pub use first_guess::{FirstGuess, ViaPosture};
-pub use goals::{Goal, GOAL_TYPES};
 pub use mesh::{MeshSpec, Transcription};
 pub use muscles::{MuscleSpec, TendonChoice};
 pub use posture::{solve_posture, Phase, PostureSpec, Postures};
@@ -30,7 +25,9 @@ pub use solver::{BackendName, HessianName, SolverSpec};
 use std::collections::BTreeMap;
 pub use sweep::{Sweep, PARAMETERS};
 pub use task::{Duration, Task};
-pub use value::Quantity;
+pub use upright_problem::constraint::{AnyConstraint, Ends};
+pub use upright_problem::goal::{goal_types, AnyGoal};
+pub use upright_problem::Quantity;
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -87,10 +84,10 @@ pub struct Study {
     pub mesh: Option<MeshSpec>,
     /// Goals (needed for a prediction).
     #[serde(default)]
-    pub goals: Vec<Goal>,
+    pub goals: Vec<AnyGoal>,
     /// Constraints besides the end postures and zero end speeds.
     #[serde(default)]
-    pub constraints: Vec<Constraint>,
+    pub constraints: Vec<AnyConstraint>,
     /// A passive prosthetic joint's spring-damper.
     pub prosthesis: Option<Prosthesis>,
     /// Solver options.
@@ -152,7 +149,10 @@ impl Study {
             ));
         }
         if self.goals.is_empty() {
-            return Err(format!("{file}: a prediction needs at least one [[goals]] entry (type = one of {GOAL_TYPES})"));
+            return Err(format!(
+                "{file}: a prediction needs at least one [[goals]] entry (type = one of {})",
+                goal_types()
+            ));
         }
         for (i, g) in self.goals.iter().enumerate() {
             g.check(i).map_err(|e| format!("{file}: {e}"))?;

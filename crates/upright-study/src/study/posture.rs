@@ -1,8 +1,8 @@
 //! End postures found by the equilibrium method.
 
-use super::value::Quantity;
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use upright_problem::Quantity;
 use upright_sim::{ContactSelection, Method};
 
 /// Which end of the motion.

@@ -1,9 +1,10 @@
 //! Parameters a study can be swept over, and setting one by name.
 
-use super::value::Quantity;
 use super::Study;
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use upright_problem::constraint::coordinate_bounds::CoordinateBounds;
+use upright_problem::{AnyConstraint, Quantity};
 
 /// The sweep section: parameter name → the values of the members. Every listed parameter
 /// must have the same number of values; member `i` takes the `i`-th of each.
@@ -68,11 +69,11 @@ impl Study {
             ["bounds", coordinate, side @ ("min" | "max")] => {
                 let q = Some(Quantity::Number(value));
                 let found = self.constraints.iter_mut().find_map(|c| match c {
-                    super::Constraint::CoordinateBounds {
+                    AnyConstraint::CoordinateBounds(CoordinateBounds {
                         coordinate: n,
                         min,
                         max,
-                    } if n == coordinate => Some((min, max)),
+                    }) if n == coordinate => Some((min, max)),
                     _ => None,
                 });
                 match found {
@@ -83,11 +84,14 @@ impl Study {
                             *max = q
                         }
                     }
-                    None => self.constraints.push(super::Constraint::CoordinateBounds {
-                        coordinate: coordinate.to_string(),
-                        min: if *side == "min" { q.clone() } else { None },
-                        max: if *side == "max" { q } else { None },
-                    }),
+                    None => {
+                        self.constraints
+                            .push(AnyConstraint::CoordinateBounds(CoordinateBounds {
+                                coordinate: coordinate.to_string(),
+                                min: if *side == "min" { q.clone() } else { None },
+                                max: if *side == "max" { q } else { None },
+                            }))
+                    }
                 }
             }
             ["goals", goal, "weight"] => {

@@ -1,9 +1,9 @@
 //! The task: how long the motion takes, what may differ at its end, how fast it may
 //! accelerate.
 
-use super::value::Quantity;
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use upright_problem::Quantity;
 
 /// Duration: a fixed number of seconds, or free within bounds.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

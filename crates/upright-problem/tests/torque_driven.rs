@@ -2,9 +2,38 @@
 
 use std::path::PathBuf;
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use upright_model::Model;
 use upright_model::{read_file, ReadOptions};
 use upright_ocp::{Bounds, OcpFunctions, Point};
-use upright_study::torque_driven::TorqueDriven;
+use upright_problem::formulation::torque::{TorqueDriven, FORCE_SCALE};
+use upright_problem::goal::control_effort::ControlEffort;
+use upright_problem::goal::squared_accelerations::SquaredAccelerations;
+use upright_problem::{AnyGoal, Formulation, ProblemError, Requests, Task};
+
+/// The formulation on `model` with vertical-force bounds on `spheres`, a control effort
+/// (per-actuator `weights`, `exponent`) of weight 1 and squared accelerations of weight
+/// 1e-3.
+fn torque(
+    model: Model,
+    spheres: &[(String, Bounds)],
+    weights: &[(String, f64)],
+    exponent: f64,
+) -> Result<TorqueDriven, ProblemError> {
+    let mut requests = Requests::new(&model);
+    requests.sphere_forces = spheres.to_vec();
+    let goals = [
+        AnyGoal::ControlEffort(ControlEffort {
+            weight: 1.0,
+            exponent,
+            weights: weights.iter().cloned().collect(),
+        }),
+        AnyGoal::SquaredAccelerations(SquaredAccelerations {
+            weight: 1e-3,
+            scale: 1.0,
+        }),
+    ];
+    TorqueDriven::new(model, &requests, &goals)
+}
 
 fn model_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -15,7 +44,7 @@ fn model_path(name: &str) -> PathBuf {
 #[test]
 fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() {
     let raw = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
-    let f = TorqueDriven::new(raw, &[("IF1".into(), Bounds::new(3.0, 500.0))], &[], 2.0).unwrap();
+    let f = torque(raw, &[("IF1".into(), Bounds::new(3.0, 500.0))], &[], 2.0).unwrap();
     // The problem's model: friction switched to the smooth minimum.
     let model = f.model().clone();
     let n = model.ndof();
@@ -71,7 +100,7 @@ fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() 
         .position(|c| model.spheres[c.sphere].name == "IF1")
         .unwrap();
     let force = need.contact.pairs[if1].total().y;
-    let scale = upright_study::torque_driven::FORCE_SCALE;
+    let scale = FORCE_SCALE;
     assert!((out[n] - (force / scale).asinh()).abs() < 1e-9);
     assert!(
         ((out[n].sinh() * scale) - force).abs() < 1e-6 * force.abs().max(1.0),
@@ -86,7 +115,7 @@ fn residual_vanishes_on_actuated_coordinates_when_controls_supply_the_torques() 
 #[test]
 fn unknown_sphere_names_the_known_ones() {
     let model = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
-    let e = TorqueDriven::new(model, &[("LF1".into(), Bounds::free())], &[], 2.0).unwrap_err();
+    let e = torque(model, &[("LF1".into(), Bounds::free())], &[], 2.0).unwrap_err();
     let msg = e.to_string();
     assert!(
         msg.contains("LF1") && msg.contains("PF1") && msg.contains("IF5"),
@@ -97,7 +126,7 @@ fn unknown_sphere_names_the_known_ones() {
 #[test]
 fn unknown_actuator_in_effort_weights_names_the_known_ones() {
     let model = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
-    let e = TorqueDriven::new(model, &[], &[("ankle_angle_l_act".into(), 2.0)], 2.0).unwrap_err();
+    let e = torque(model, &[], &[("ankle_angle_l_act".into(), 2.0)], 2.0).unwrap_err();
     let msg = e.to_string();
     assert!(
         msg.contains("ankle_angle_l_act") && msg.contains("lumbar_act"),
@@ -113,22 +142,23 @@ fn tape_hessian_equals_dual_hessian() {
     use upright_ocp::{
         Derivatives, MidpointControls, Nlp, Ocp, Scheme, Transcription, TranscriptionSettings,
     };
-    use upright_study::torque_driven::Task;
     let raw = read_file(model_path("sts_amputee_left.osim"), ReadOptions::default()).unwrap();
     let q0 = raw.default_q();
     let spheres: Vec<(String, Bounds)> = ["IF1", "IF5", "PF1", "PF5"]
         .iter()
         .map(|s| (s.to_string(), Bounds::new(3.0, 500.0)))
         .collect();
-    let f = TorqueDriven::new(raw, &spheres, &[], 2.0).unwrap();
+    let coordinate_bounds = Requests::new(&raw).coordinate_bounds;
+    let f = torque(raw, &spheres, &[], 2.0).unwrap();
     let spec = f.spec(&Task {
         duration: (0.8, 1.2),
         q_start: q0.clone(),
         q_end: q0.clone(),
         free_at_end: vec![],
-        coordinate_bounds: vec![],
+        coordinate_bounds,
         max_acceleration: 200.0,
-        weights: (1.0, 1e-3),
+        statics: Default::default(),
+        guess_activation: 0.1,
     });
     let make = |mode| {
         let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 3);

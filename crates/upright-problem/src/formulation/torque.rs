@@ -7,8 +7,8 @@
 //! `ID(q, u, u̇; controls) = 0` (inverse dynamics with gravity, passive and contact forces,
 //! whose actuator forces come from the controls), one per coordinate, to be enforced at
 //! midpoints too. Further path constraints bound the vertical (ground y) contact force of
-//! named spheres. The two integrands are the control effort `Σ w_a |u_a|^p` and the summed
-//! squared accelerations.
+//! named spheres (the `contact-force` constraint). One integrand per goal; the effort
+//! controls are the actuators' controls.
 //!
 //! Two choices make the problem solvable from a rough first guess (see BENCHMARKS.md):
 //! - Friction uses the smooth minimum ([`FrictionModel::SmoothMin`], ε = 0.05) instead of
@@ -18,69 +18,25 @@
 //!   constraint keeps a usable gradient when a sphere has lifted off, where the force
 //!   itself is exponentially flat and a solver cannot bring the sphere back.
 
+use super::{
+    differentiate, kinematic_states, with_goals, Formulation, FormulationKind, Statics, Task,
+};
+use crate::constraint::Requests;
+use crate::error::ProblemError;
+use crate::goal::{bind_all, AnyGoal, BoundGoal, GoalContext, GoalPoint};
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
 use upright_model::force::FrictionModel;
 use upright_model::Model;
-use upright_ocp::{Bounds, OcpFunctions, OcpSpec, Point, Scalar, Trajectory};
+use upright_ocp::{
+    Bounds, MidpointControls, OcpFunctions, OcpSpec, Point, Scalar, Scheme, SolverSettings,
+    Trajectory, TranscriptionSettings,
+};
 
 /// Force scale `F₀` (N) of the asinh transform of sphere-force bounds.
 pub const FORCE_SCALE: f64 = 1e-3;
 
 /// Width of the rounded corner of the friction law used in predictions.
 pub const FRICTION_EPSILON: f64 = 0.05;
-
-/// Errors building the problem from a model.
-#[derive(Debug, thiserror::Error, PartialEq)]
-pub enum TorqueDrivenError {
-    /// A named contact sphere does not exist.
-    #[error("model `{model}` has no contact sphere named `{name}`; it has: {known}")]
-    UnknownSphere {
-        /// Model name.
-        model: String,
-        /// The name asked for.
-        name: String,
-        /// The spheres it has.
-        known: String,
-    },
-    /// A named actuator does not exist.
-    #[error("model `{model}` has no actuator named `{name}`; it has: {known}")]
-    UnknownActuator {
-        /// Model name.
-        model: String,
-        /// The name asked for.
-        name: String,
-        /// The actuators it has.
-        known: String,
-    },
-}
-
-/// The control-effort goal's shape: per-actuator weights and exponent.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Effort {
-    /// Weight per actuator, in model order.
-    pub weights: Vec<f64>,
-    /// Exponent p ≥ 2.
-    pub exponent: f64,
-}
-
-/// What the problem asks for, beyond the model.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Task {
-    /// Duration `(min, max)` in seconds (equal for a fixed duration).
-    pub duration: (f64, f64),
-    /// Start posture (every coordinate), at rest.
-    pub q_start: Vec<f64>,
-    /// End posture (every coordinate), at rest.
-    pub q_end: Vec<f64>,
-    /// Coordinates (indices into `q`) whose end value is free within their bounds.
-    pub free_at_end: Vec<usize>,
-    /// Path bounds replacing the model's range, per coordinate index.
-    pub coordinate_bounds: Vec<(usize, Bounds)>,
-    /// Bound on every acceleration (rad/s² or m/s²).
-    pub max_acceleration: f64,
-    /// Weights of the two integrals: control effort, squared accelerations.
-    pub weights: (f64, f64),
-}
 
 /// The problem's functions.
 #[derive(Debug, Clone)]
@@ -90,26 +46,25 @@ pub struct TorqueDriven {
     bounded: Vec<usize>,
     /// Bounds of each bounded sphere's vertical force (N).
     force_bounds: Vec<Bounds>,
-    /// Control-effort shape.
-    effort: Effort,
+    /// The goals, in integrand order.
+    goals: Vec<BoundGoal>,
 }
 
 impl TorqueDriven {
     /// Binds `model` (its friction switched to the smooth minimum), with vertical-force
-    /// path constraints on the spheres named in `sphere_bounds` (N) and the effort shape
-    /// (per-actuator weights by name, default 1; exponent).
+    /// path constraints on the spheres `requests` bounds (N) and `goals` (control
+    /// efforts over the actuators, by name).
     pub fn new(
         mut model: Model,
-        sphere_bounds: &[(String, Bounds)],
-        actuator_weights: &[(String, f64)],
-        exponent: f64,
-    ) -> Result<Self, TorqueDrivenError> {
+        requests: &Requests,
+        goals: &[AnyGoal],
+    ) -> Result<Self, ProblemError> {
         model.set_friction_model(FrictionModel::SmoothMin {
             epsilon: FRICTION_EPSILON,
         });
         let mut bounded = Vec::new();
         let mut force_bounds = Vec::new();
-        for (name, b) in sphere_bounds {
+        for (name, b) in &requests.sphere_forces {
             let Some(i) = model
                 .contacts
                 .iter()
@@ -120,7 +75,7 @@ impl TorqueDriven {
                     .iter()
                     .map(|c| model.spheres[c.sphere].name.as_str())
                     .collect();
-                return Err(TorqueDrivenError::UnknownSphere {
+                return Err(ProblemError::UnknownSphere {
                     model: model.name.clone(),
                     name: name.clone(),
                     known: known.join(", "),
@@ -129,66 +84,44 @@ impl TorqueDriven {
             bounded.push(i);
             force_bounds.push(*b);
         }
-        let mut weights = vec![1.0; model.actuators.len()];
-        for (name, w) in actuator_weights {
-            let Some(i) = model.actuators.iter().position(|a| a.name == *name) else {
-                let known: Vec<&str> = model.actuators.iter().map(|a| a.name.as_str()).collect();
-                return Err(TorqueDrivenError::UnknownActuator {
-                    model: model.name.clone(),
-                    name: name.clone(),
-                    known: known.join(", "),
-                });
-            };
-            weights[i] = *w;
-        }
+        let controls: Vec<String> = model.actuators.iter().map(|a| a.name.clone()).collect();
+        let context = GoalContext {
+            model: &model,
+            controls: &controls,
+            control_kind: "actuator",
+        };
+        let goals = bind_all(goals, &context)?;
         Ok(Self {
             model,
             bounded,
             force_bounds,
-            effort: Effort { weights, exponent },
+            goals,
         })
+    }
+}
+
+impl Formulation for TorqueDriven {
+    fn kind(&self) -> FormulationKind {
+        FormulationKind::Torque
     }
 
     /// The model (with the friction law the problem uses).
-    pub fn model(&self) -> &Model {
+    fn model(&self) -> &Model {
         &self.model
     }
 
-    /// The description: start and end at rest at the task's postures, coordinate path
-    /// bounds from the model's ranges (or the task's overrides), control bounds from the
-    /// actuators, accelerations within `±max_acceleration`, the sphere-force constraints
-    /// (transformed, see the module docs) and the two weighted integrals.
-    pub fn spec(&self, task: &Task) -> OcpSpec {
+    fn goals(&self) -> &[BoundGoal] {
+        &self.goals
+    }
+
+    /// Start and end at rest at the task's postures, coordinate path bounds from the
+    /// task, control bounds from the actuators, accelerations within
+    /// `±max_acceleration`, the residuals and sphere-force constraints (transformed, see
+    /// the module docs) and one weighted integral per goal.
+    fn spec(&self, task: &Task) -> OcpSpec {
         let m = &self.model;
         let names = m.dof_names();
-        let (dmin, dmax) = task.duration;
-        let mut s = OcpSpec::new(0.0, dmax);
-        if dmax > dmin {
-            s = s.free_final_time(Bounds::new(dmin, dmax));
-        }
-        for (i, n) in names.iter().enumerate() {
-            let c = &m.coordinates[m.dofs()[i]];
-            let range = task
-                .coordinate_bounds
-                .iter()
-                .rev()
-                .find(|(k, _)| *k == i)
-                .map_or(Bounds::new(c.range[0], c.range[1]), |(_, b)| *b);
-            s = s
-                .state(&format!("{n}/value"), range)
-                .initial(Bounds::fixed(task.q_start[i]))
-                .r#final(if task.free_at_end.contains(&i) {
-                    range
-                } else {
-                    Bounds::fixed(task.q_end[i])
-                });
-        }
-        for n in &names {
-            s = s
-                .state(&format!("{n}/speed"), Bounds::free())
-                .initial(Bounds::fixed(0.0))
-                .r#final(Bounds::fixed(0.0));
-        }
+        let mut s = kinematic_states(m, task);
         for a in &m.actuators {
             s = s.control(&a.name, Bounds::new(a.control_range[0], a.control_range[1]));
         }
@@ -212,19 +145,34 @@ impl TorqueDriven {
                 ),
             );
         }
-        s.integral_cost("control_effort", task.weights.0)
-            .integral_cost("squared_accelerations", task.weights.1)
+        with_goals(s, &self.goals)
     }
 
-    /// A guess from coordinates `q[i]` at `times[i]`: speeds and accelerations by central
-    /// differences, actuator controls from inverse dynamics (the generalised force each
-    /// actuated coordinate needs, within the control range); the unactuated coordinates'
-    /// residuals are left for the solver.
-    pub fn guess(&self, times: &[f64], q: &[Vec<f64>]) -> Trajectory {
+    /// Free midpoint controls, residuals enforced at midpoints too, dense point blocks.
+    fn transcription_settings(&self, scheme: Scheme, intervals: usize) -> TranscriptionSettings {
+        let mut ts = TranscriptionSettings::new(scheme, intervals);
+        ts.midpoint_controls = MidpointControls::Free;
+        ts.path_constraints_at_midpoints = true;
+        ts
+    }
+
+    fn statics(
+        &self,
+        _q_start: &[f64],
+        _q_end: &[f64],
+        _at: (bool, bool),
+        _settings: &SolverSettings,
+    ) -> Result<Statics, String> {
+        Ok(Statics::default())
+    }
+
+    /// Speeds and accelerations by central differences, actuator controls from inverse
+    /// dynamics (the generalised force each actuated coordinate needs, within the control
+    /// range); the unactuated coordinates' residuals are left for the solver.
+    fn guess(&self, _task: &Task, times: &[f64], q: &[Vec<f64>]) -> Trajectory {
         let m = &self.model;
         let k = times.len();
-        let u = crate::guess::central_differences(times, q);
-        let udot = crate::guess::central_differences(times, &u);
+        let (u, udot) = differentiate(times, q);
         let mut states = Vec::with_capacity(k);
         let mut controls = Vec::with_capacity(k);
         for i in 0..k {
@@ -250,6 +198,10 @@ impl TorqueDriven {
             controls,
             parameters: Vec::new(),
         }
+    }
+
+    fn describe(&self) -> String {
+        "torque-driven".to_string()
     }
 }
 
@@ -281,18 +233,15 @@ impl OcpFunctions for TorqueDriven {
     fn integrands<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
         let n = self.model.ndof();
         let na = self.model.actuators.len();
-        let e = &self.effort;
-        out[0] = p.u[..na]
-            .iter()
-            .zip(&e.weights)
-            .fold(S::cst(0.0), |a, (&c, &w)| {
-                let sq = c * c;
-                a + if e.exponent == 2.0 {
-                    sq * w
-                } else {
-                    sq.powf(0.5 * e.exponent) * w
-                }
-            });
-        out[1] = p.u[na..na + n].iter().fold(S::cst(0.0), |a, &c| a + c * c);
+        let point = GoalPoint {
+            model: &self.model,
+            q: &p.x[..n],
+            accelerations: &p.u[na..na + n],
+            effort_controls: &p.u[..na],
+            muscles: None,
+        };
+        for (o, g) in out.iter_mut().zip(&self.goals) {
+            *o = g.integrand(&point);
+        }
     }
 }

@@ -1,5 +1,5 @@
 //! Cost of one derivative evaluation of the torque-driven problem on the amputee model:
-//! `cargo run --release -p upright-study --example point_cost [duals|tape]` (both ways of
+//! `cargo run --release -p upright-problem --example point_cost [duals|tape]` (both ways of
 //! computing derivatives when none is named).
 
 use std::time::Instant;
@@ -8,7 +8,10 @@ use upright_ocp::{
     Bounds, Derivatives, MidpointControls, Nlp, Ocp, Scheme, Trajectory, Transcription,
     TranscriptionSettings,
 };
-use upright_study::torque_driven::{Task, TorqueDriven};
+use upright_problem::formulation::torque::TorqueDriven;
+use upright_problem::goal::control_effort::ControlEffort;
+use upright_problem::goal::squared_accelerations::SquaredAccelerations;
+use upright_problem::{AnyGoal, Formulation, Requests, Task};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path =
@@ -21,15 +24,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .map(|s| (s.to_string(), Bounds::new(3.0, 500.0)))
         .collect();
-    let f = TorqueDriven::new(model, &spheres, &[], 2.0)?;
+    let mut requests = Requests::new(&model);
+    requests.sphere_forces = spheres;
+    let goals = [
+        AnyGoal::ControlEffort(ControlEffort {
+            weight: 1.0,
+            exponent: 2.0,
+            weights: Default::default(),
+        }),
+        AnyGoal::SquaredAccelerations(SquaredAccelerations {
+            weight: 1e-3,
+            scale: 1.0,
+        }),
+    ];
+    let coordinate_bounds = requests.coordinate_bounds.clone();
+    let f = TorqueDriven::new(model, &requests, &goals)?;
     let spec = f.spec(&Task {
         duration: (1.0, 1.0),
         q_start: q0.clone(),
         q_end: q0.clone(),
         free_at_end: vec![],
-        coordinate_bounds: vec![],
+        coordinate_bounds,
         max_acceleration: 200.0,
-        weights: (1.0, 1e-3),
+        statics: Default::default(),
+        guess_activation: 0.1,
     });
     let intervals = 10;
     let mut reference: Option<Vec<f64>> = None;
