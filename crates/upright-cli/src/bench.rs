@@ -1,12 +1,13 @@
 //! `upright bench`: solve-time measurements of the capabilities with speed targets.
 
-use crate::example::{solve_example, Example, ExampleArgs, SchemeArg, SolverArg};
+use crate::choice::choice;
+use crate::example::{solve_example, Example, ExampleArgs};
 use clap::{Args, ValueEnum};
 use std::process::ExitCode;
 use std::time::Instant;
 use upright_ocp::problems::ioc_lower;
 use upright_ocp::{
-    MidpointControls, Nlp, Ocp, OcpError, Scheme, Solution, SolverSettings, Transcription,
+    Backend, MidpointControls, Nlp, Ocp, OcpError, Scheme, Solution, SolverSettings, Transcription,
     TranscriptionSettings,
 };
 
@@ -68,8 +69,8 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     pub repeats: u32,
     /// NLP solver.
-    #[arg(long, value_enum, default_value_t = SolverArg::Ripopt)]
-    pub solver: SolverArg,
+    #[arg(long, value_parser = choice(&Backend::ALL, Backend::name), default_value = "ripopt")]
+    pub solver: Backend,
     /// Evaluate grid points on one thread.
     #[arg(long)]
     pub serial: bool,
@@ -91,7 +92,7 @@ struct Row {
     eval: f64,
     solver: f64,
     objective: f64,
-    status: String,
+    status: upright_ocp::SolveStatus,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -103,12 +104,12 @@ fn measure(problem: Example, n: u32, args: &BenchArgs) -> Result<Row, OcpError> 
     let ex = ExampleArgs {
         problem,
         intervals: n,
-        transcription: SchemeArg::HermiteSimpson,
+        transcription: Scheme::HermiteSimpson,
         solver: args.solver,
         umax: 20.0,
         tied_midpoint_controls: false,
         serial: args.serial,
-        hessian: crate::example::HessianArg::Exact,
+        hessian: upright_ocp::HessianMode::Exact,
         tolerance: 1e-8,
         max_iterations: 1000,
         json: false,
@@ -130,7 +131,7 @@ fn measure(problem: Example, n: u32, args: &BenchArgs) -> Result<Row, OcpError> 
         eval: pick(|s| s.timings.evaluation_seconds),
         solver: pick(|s| s.timings.solver_seconds),
         objective: runs[0].objective,
-        status: runs[0].status.to_string(),
+        status: runs[0].status,
     })
 }
 

@@ -4,12 +4,11 @@
 //! variant (`studies/squat_to_stand_compliant.toml`) when it exists.
 
 use crate::bench::BenchArgs;
+use crate::bench_study::solves;
 use crate::predict::read_study;
 use crate::CliError;
 use std::path::Path;
 use std::process::ExitCode;
-use std::time::Instant;
-use upright_study::muscle_predict::prepare_muscle;
 
 /// Moco 4.6's objective on the effort problem at 25 intervals (issue 6: 0.4036-0.4037).
 const MOCO_OBJECTIVE: f64 = 0.40365;
@@ -24,51 +23,17 @@ fn suite(
 ) -> Result<(), CliError> {
     for &n in meshes {
         let study = read_study(path, Some(n))?;
+        let (median, p) = solves(path, &study, repeats, reference)?;
+        println!("median total {median:.2} s");
         println!(
-            "{}: {n} intervals, Hermite-Simpson, tolerance {:e}, from the first guess; {repeats} solves",
-            path.display(),
-            study.solver.tolerance,
+            "NLP {} variables, {} constraints",
+            p.transcription.num_variables(),
+            p.transcription.num_constraints()
         );
-        println!("| run | status | iterations | objective | vs Moco | total s | set-up s | derivatives s | solver s |");
-        println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|");
-        let mut totals = Vec::new();
-        let mut last = None;
-        for r in 0..repeats {
-            let begin = Instant::now();
-            let p = prepare_muscle(&study, &[])?;
-            let setup = begin.elapsed().as_secs_f64();
-            let s = p.solve(None, None)?;
-            let total = begin.elapsed().as_secs_f64();
-            let versus = reference.map_or("-".to_string(), |m| {
-                format!("{:+.2} %", 100.0 * (s.objective / m - 1.0))
-            });
+        if let Some([d, c, l]) = p.transcription.hessian_evaluations_per_point() {
             println!(
-                "| {} | {} | {} | {:.6} | {versus} | {:.2} | {:.2} | {:.2} | {:.2} |",
-                r + 1,
-                s.status,
-                s.iterations,
-                s.objective,
-                total,
-                setup,
-                s.timings.evaluation_seconds,
-                s.timings.solver_seconds
+                "dual-number passes per point for one Hessian: dynamics {d}, path constraints {c}, integrand {l}"
             );
-            totals.push(total);
-            last = Some(p);
-        }
-        totals.sort_by(f64::total_cmp);
-        println!("median total {:.2} s", totals[totals.len() / 2]);
-        if let Some(p) = last {
-            println!(
-                "NLP {} variables, {} constraints",
-                p.transcription.num_variables(),
-                p.transcription.num_constraints()
-            );
-            if let Some([d, c, l]) = p.transcription.hessian_evaluations_per_point() {
-                println!(
-                    "dual-number passes per point for one Hessian: dynamics {d}, path constraints {c}, integrand {l}"
-                );
-            }
         }
         println!();
     }

@@ -1,12 +1,13 @@
 //! `upright example`: the built-in known-answer problems.
 
+use crate::choice::choice;
 use crate::print;
 use clap::{Args, ValueEnum};
 use std::process::ExitCode;
 use upright_ocp::problems::{cart_pole, ioc_lower};
 use upright_ocp::{
-    Backend, Ocp, OcpError, OcpFunctions, OcpSpec, Scheme, Solution, SolverSettings, Trajectory,
-    Transcription, TranscriptionSettings,
+    Backend, HessianMode, Ocp, OcpError, OcpFunctions, OcpSpec, Scheme, Solution, SolverSettings,
+    Trajectory, Transcription, TranscriptionSettings,
 };
 
 /// Which example.
@@ -16,54 +17,6 @@ pub enum Example {
     IocLower,
     /// Cart-pole swing-up (Kelly's tutorial).
     CartPole,
-}
-
-/// Collocation scheme as typed on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SchemeArg {
-    /// Explicit Euler.
-    Euler,
-    /// Trapezoidal.
-    Trapezoidal,
-    /// Hermite-Simpson (separated form).
-    HermiteSimpson,
-}
-
-impl From<SchemeArg> for Scheme {
-    fn from(s: SchemeArg) -> Self {
-        match s {
-            SchemeArg::Euler => Scheme::Euler,
-            SchemeArg::Trapezoidal => Scheme::Trapezoidal,
-            SchemeArg::HermiteSimpson => Scheme::HermiteSimpson,
-        }
-    }
-}
-
-/// NLP backend as typed on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SolverArg {
-    /// Pure-Rust interior point (default).
-    Ripopt,
-    /// IPOPT (build with `--features ipopt`).
-    Ipopt,
-}
-
-impl From<SolverArg> for Backend {
-    fn from(s: SolverArg) -> Self {
-        match s {
-            SolverArg::Ripopt => Backend::Ripopt,
-            SolverArg::Ipopt => Backend::Ipopt,
-        }
-    }
-}
-
-/// Hessian of the Lagrangian as typed on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum HessianArg {
-    /// Exact, from dual numbers.
-    Exact,
-    /// Limited-memory BFGS approximation.
-    LimitedMemory,
 }
 
 /// Arguments of `upright example`.
@@ -76,11 +29,11 @@ pub struct ExampleArgs {
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..))]
     pub intervals: u32,
     /// Collocation scheme.
-    #[arg(long, value_enum, default_value_t = SchemeArg::HermiteSimpson)]
-    pub transcription: SchemeArg,
+    #[arg(long, value_parser = choice(&Scheme::ALL, Scheme::name), default_value = "hermite-simpson")]
+    pub transcription: Scheme,
     /// NLP solver.
-    #[arg(long, value_enum, default_value_t = SolverArg::Ripopt)]
-    pub solver: SolverArg,
+    #[arg(long, value_parser = choice(&Backend::ALL, Backend::name), default_value = "ripopt")]
+    pub solver: Backend,
     /// Cart-pole force bound |u| <= U (N).
     #[arg(long, default_value_t = 20.0)]
     pub umax: f64,
@@ -92,8 +45,8 @@ pub struct ExampleArgs {
     #[arg(long, default_value_t = 1e-8)]
     pub tolerance: f64,
     /// Hessian of the Lagrangian.
-    #[arg(long, value_enum, default_value_t = HessianArg::Exact)]
-    pub hessian: HessianArg,
+    #[arg(long, value_parser = choice(&HessianMode::ALL, HessianMode::name), default_value = "exact")]
+    pub hessian: HessianMode,
     /// Iteration limit.
     #[arg(long, default_value_t = 1000)]
     pub max_iterations: usize,
@@ -117,8 +70,7 @@ pub fn solve_example(args: &ExampleArgs) -> Result<Solution, OcpError> {
             accepted: "a finite force bound greater than zero (N)",
         });
     }
-    let mut settings =
-        TranscriptionSettings::new(args.transcription.into(), args.intervals as usize);
+    let mut settings = TranscriptionSettings::new(args.transcription, args.intervals as usize);
     settings.parallel = if args.serial {
         upright_ocp::Parallelism::Never
     } else {
@@ -128,15 +80,12 @@ pub fn solve_example(args: &ExampleArgs) -> Result<Solution, OcpError> {
         settings.midpoint_controls = upright_ocp::MidpointControls::Free;
     }
     let solver = SolverSettings {
-        backend: args.solver.into(),
+        backend: args.solver,
         tolerance: args.tolerance,
         constraint_tolerance: args.tolerance,
         max_iterations: args.max_iterations,
         print_level: args.print_level,
-        hessian: match args.hessian {
-            HessianArg::Exact => upright_ocp::HessianMode::Exact,
-            HessianArg::LimitedMemory => upright_ocp::HessianMode::LimitedMemory,
-        },
+        hessian: args.hessian,
         ..Default::default()
     };
     match args.problem {

@@ -8,9 +8,10 @@
 //! that was killed restarts from the history files in the output folder and repeats no
 //! lower-level solve.
 
+use crate::choice::choice;
 use crate::ioc_identifiability::{self, Probe};
 use crate::CliError;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -32,8 +33,8 @@ pub struct IocArgs {
     #[arg(long)]
     seed: Option<u64>,
     /// The upper-level optimiser (default: the study's `upper.optimizer`).
-    #[arg(long, value_enum)]
-    optimizer: Option<OptimizerArg>,
+    #[arg(long, value_parser = choice(&OptimizerKind::ALL, OptimizerKind::name))]
+    optimizer: Option<OptimizerKind>,
     /// Lower-level solves per seed, overriding the study's budget (and the PSO / GA
     /// reference budgets of 40 × 100 and 40 × 140).
     #[arg(long)]
@@ -55,27 +56,6 @@ pub struct IocArgs {
     /// study's true weights, for example at a run's recovered weights.
     #[arg(long, value_delimiter = ',', requires = "identifiability")]
     at: Option<Vec<f64>>,
-}
-
-/// The optimiser names of the command line.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum OptimizerArg {
-    /// Gaussian-process Bayesian optimisation.
-    Bayes,
-    /// Particle swarm.
-    Pso,
-    /// Genetic algorithm.
-    Ga,
-}
-
-impl OptimizerArg {
-    fn kind(self) -> OptimizerKind {
-        match self {
-            OptimizerArg::Bayes => OptimizerKind::Bayes,
-            OptimizerArg::Pso => OptimizerKind::Pso,
-            OptimizerArg::Ga => OptimizerKind::Ga,
-        }
-    }
 }
 
 /// Reads and checks a study file; errors name the file (and, from the TOML reader, the
@@ -110,7 +90,7 @@ impl SeedResult {
             "weights": r.best_weights,
             "weight_error": self.error,
             "evaluations": r.history.len(),
-            "failed_evaluations": r.history.iter().filter(|h| h.status != "optimal" && h.status != "acceptable").count(),
+            "failed_evaluations": r.history.iter().filter(|h| !h.status.converged()).count(),
             "best_loss": r.best_loss,
             "solve_seconds": r.seconds,
             "lower_level_seconds": r.history.iter().map(|h| h.seconds).sum::<f64>(),
@@ -345,7 +325,7 @@ fn identifiability(args: &IocArgs, probe: &Probe<'_>) -> Result<ExitCode, CliErr
 
 /// The bilevel loop over the seeds of `c`, and every file it writes.
 fn run_case<L: LowerLevel>(args: &IocArgs, c: &Case<'_, L>) -> Result<ExitCode, CliError> {
-    let kind = args.optimizer.map(OptimizerArg::kind);
+    let kind = args.optimizer;
     let optimizer = kind.unwrap_or(c.upper.upper.optimizer);
     let truth = c.truth.clone();
     let study = c.upper;

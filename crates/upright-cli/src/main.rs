@@ -3,6 +3,8 @@
 mod bench;
 mod bench_squat;
 mod bench_sts;
+mod bench_study;
+mod choice;
 mod equilibrium;
 mod example;
 mod ioc;

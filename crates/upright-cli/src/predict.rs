@@ -1,16 +1,15 @@
-//! `upright predict`: one torque-driven or (with `[muscles]`) muscle-driven prediction
-//! from a study file, with its result
-//! folder (`solution.sto`, `timeseries.csv`, `summary.json`) and a short human summary.
+//! `upright predict`: one prediction from a study file (torque- or, with `[muscles]`,
+//! muscle-driven: the study layer decides), with its result folder (`solution.sto`,
+//! `timeseries.csv`, `summary.json`) and a short human summary: the goals, the muscles'
+//! settings when the summary has them, the seat-off and peaks when it has peaks.
 
 use crate::CliError;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use upright_study::muscle_predict::prepare_muscle;
-use upright_study::muscle_results::write_muscle_results;
 use upright_study::output::Summary;
-use upright_study::predict::prepare;
+use upright_study::prepare::prepare;
 use upright_study::results::write_results;
 use upright_study::study::Study;
 
@@ -119,52 +118,6 @@ pub fn peaks_table(summary: &Summary) -> Vec<String> {
     lines
 }
 
-/// A muscle-driven prediction (the study has a `[muscles]` section).
-fn run_muscle(
-    args: &PredictArgs,
-    study: &Study,
-    out: &Path,
-    set: &[(String, f64)],
-) -> Result<ExitCode, CliError> {
-    let begin = Instant::now();
-    let prepared = prepare_muscle(study, set)?;
-    let setup = begin.elapsed().as_secs_f64();
-    if !args.quiet {
-        eprintln!(
-            "{}: muscle-driven, {} muscles ({} with compliant tendons), {} variables, {} constraints; set-up took {setup:.2} s",
-            args.study.display(),
-            prepared.model.muscles.len(),
-            prepared.functions.compliant().len(),
-            prepared.transcription.num_variables(),
-            prepared.transcription.num_constraints()
-        );
-    }
-    let mut progress = progress_printer(
-        String::new(),
-        prepared.settings.max_iterations,
-        prepared.settings.max_wall_seconds,
-        args.quiet,
-    );
-    let solution = prepared.solve(None, Some(&mut progress))?;
-    let summary = write_muscle_results(out, &prepared, &solution)?;
-    println!(
-        "{}: {} after {} iterations in {:.2} s (solve {:.2} s), objective {:.6}",
-        args.study.display(),
-        solution.status,
-        solution.iterations,
-        begin.elapsed().as_secs_f64(),
-        solution.timings.total_seconds,
-        solution.objective
-    );
-    for (k, v) in &summary.goals {
-        println!("  {k:<24} {v:.6}");
-    }
-    if let Some(m) = &summary.muscles {
-        println!("{}", muscle_settings_line(m));
-    }
-    Ok(finish(&solution, out))
-}
-
 /// The activation dynamics and tendons used, in one line (values all muscles share, or
 /// a pointer to `summary.json` where they differ).
 fn muscle_settings_line(m: &upright_study::output::MuscleSettings) -> String {
@@ -204,18 +157,14 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
             )
         })?;
     let set = parse_set(&args.set)?;
-    if study.muscles.is_some() {
-        return run_muscle(args, &study, &out, &set);
-    }
     let begin = Instant::now();
     let prepared = prepare(&study, &set)?;
     let setup = begin.elapsed().as_secs_f64();
     if !args.quiet {
         eprintln!(
-            "{}: {} variables, {} constraints; postures and set-up took {setup:.2} s",
+            "{}: {}; set-up took {setup:.2} s",
             args.study.display(),
-            prepared.transcription.num_variables(),
-            prepared.transcription.num_constraints()
+            prepared.describe()
         );
     }
     let mut progress = progress_printer(
@@ -238,18 +187,23 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
     for (k, v) in &summary.goals {
         println!("  {k:<24} {v:.6}");
     }
-    match summary.seat_off_time {
-        Some(t) => println!(
-            "seat-off at {t:.3} s; body weight {:.1} N",
-            summary.body_weight_newtons
-        ),
-        None => println!(
-            "no seat-off found; body weight {:.1} N",
-            summary.body_weight_newtons
-        ),
+    if let Some(m) = &summary.muscles {
+        println!("{}", muscle_settings_line(m));
     }
-    for l in peaks_table(&summary) {
-        println!("{l}");
+    if !summary.peaks.is_empty() {
+        match summary.seat_off_time {
+            Some(t) => println!(
+                "seat-off at {t:.3} s; body weight {:.1} N",
+                summary.body_weight_newtons
+            ),
+            None => println!(
+                "no seat-off found; body weight {:.1} N",
+                summary.body_weight_newtons
+            ),
+        }
+        for l in peaks_table(&summary) {
+            println!("{l}");
+        }
     }
     Ok(finish(&solution, &out))
 }

@@ -8,14 +8,50 @@ use crate::simplex::{from_simplex, to_simplex};
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
+use upright_ocp::SolveStatus;
+
+/// How one lower-level solve ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LowerStatus {
+    /// The solve ran and ended so.
+    Solved(SolveStatus),
+    /// The lower level gave no solution: why (invalid weights, an error building or
+    /// solving the problem, a solve that crashed), as the history writes it.
+    Failed(String),
+}
+
+impl LowerStatus {
+    /// Whether the solve converged (optimal or acceptable).
+    pub fn converged(&self) -> bool {
+        matches!(self, LowerStatus::Solved(s) if s.converged())
+    }
+
+    /// The status written as `text` in a history: a solve status by its name, anything
+    /// else a failure.
+    pub fn parse(text: &str) -> Self {
+        match SolveStatus::from_name(text) {
+            Some(s) => LowerStatus::Solved(s),
+            None => LowerStatus::Failed(text.to_string()),
+        }
+    }
+}
+
+impl std::fmt::Display for LowerStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LowerStatus::Solved(s) => f.write_str(s.name()),
+            LowerStatus::Failed(why) => f.write_str(why),
+        }
+    }
+}
 
 /// What one lower-level solve returned.
 #[derive(Debug, Clone)]
 pub struct LowerOutcome<W> {
     /// The upper-level loss, or `None` when the lower level failed.
     pub loss: Option<f64>,
-    /// Lower-level status text.
-    pub status: String,
+    /// Lower-level status.
+    pub status: LowerStatus,
     /// Lower-level iterations.
     pub iterations: usize,
     /// Warm-start data for later solves at nearby weights.
@@ -45,7 +81,7 @@ pub struct Evaluation {
     /// Loss (the penalty when the lower level failed).
     pub loss: f64,
     /// Lower-level status.
-    pub status: String,
+    pub status: LowerStatus,
     /// Lower-level iterations.
     pub iterations: usize,
     /// Wall time of the lower-level solve (s).
@@ -126,7 +162,7 @@ fn read_history(path: &Path, d: usize) -> Vec<Evaluation> {
             Some(Evaluation {
                 weights: w?,
                 loss: f[d].parse().ok()?,
-                status: f[d + 1].to_string(),
+                status: LowerStatus::parse(f[d + 1]),
                 iterations: f[d + 2].parse().ok()?,
                 seconds: f[d + 3].parse().ok()?,
             })
@@ -311,7 +347,7 @@ pub fn run<L: LowerLevel>(
             let e = r.unwrap_or(Evaluation {
                 weights: weights[i].clone(),
                 loss: settings.failure_loss,
-                status: "crashed".into(),
+                status: LowerStatus::Failed("crashed".into()),
                 iterations: 0,
                 seconds: 0.0,
             });

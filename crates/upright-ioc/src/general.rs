@@ -8,7 +8,7 @@
 //! the weights alone, independent of the order of evaluation, and lies in the basin of the
 //! data.
 
-use crate::bilevel::{LowerLevel, LowerOutcome};
+use crate::bilevel::{LowerLevel, LowerOutcome, LowerStatus};
 use serde::{Deserialize, Serialize};
 use upright_ocp::problems::ioc_lower::{self, IocLower};
 use upright_ocp::{
@@ -180,7 +180,7 @@ impl LowerLevel for GeneralCase {
     fn solve(&self, weights: &[f64], warm: Option<&NlpStart>) -> LowerOutcome<NlpStart> {
         let failed = |status: &str| LowerOutcome {
             loss: None,
-            status: status.to_string(),
+            status: LowerStatus::Failed(status.to_string()),
             iterations: 0,
             warm: None,
         };
@@ -198,7 +198,7 @@ impl LowerLevel for GeneralCase {
         match result {
             Ok(s) => LowerOutcome {
                 loss: s.trajectory().map(|tr| self.loss(&tr.states)),
-                status: s.status.name().to_string(),
+                status: LowerStatus::Solved(s.status),
                 iterations: s.iterations,
                 warm: s.converged().then(|| s.warm_start().clone()),
             },

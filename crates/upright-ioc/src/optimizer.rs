@@ -29,6 +29,10 @@ pub enum OptimizerKind {
 }
 
 impl OptimizerKind {
+    /// Every optimiser.
+    pub const ALL: [OptimizerKind; 3] =
+        [OptimizerKind::Bayes, OptimizerKind::Pso, OptimizerKind::Ga];
+
     /// The name used in files and on the command line.
     pub fn name(&self) -> &'static str {
         match self {

@@ -5,9 +5,10 @@
 //! every evaluation is recorded, and a run killed half way restarts from its history,
 //! repeats no solve and ends with the same answer.
 
-use upright_ioc::bilevel::{run, BilevelSettings};
+use upright_ioc::bilevel::{run, BilevelSettings, LowerStatus};
 use upright_ioc::general::{weight_error, GeneralCase};
 use upright_ocp::problems::ioc_lower::TRUE_WEIGHTS;
+use upright_ocp::SolveStatus;
 
 #[test]
 fn recovers_the_weights_and_restarts_from_history() {
@@ -35,7 +36,9 @@ fn recovers_the_weights_and_restarts_from_history() {
     assert_eq!(r.history.len(), 100);
     assert!(e <= 0.01, "e_r {e} with {:?}", r.best_weights);
     assert!(
-        r.history.iter().all(|h| h.status == "optimal"),
+        r.history
+            .iter()
+            .all(|h| h.status == LowerStatus::Solved(SolveStatus::Optimal)),
         "every lower-level solve converged"
     );
     // Kill the run after 50 evaluations: keep the header and the first 50 rows.

@@ -7,8 +7,11 @@
 //! evaluate. Before the optimiser scored its acquisition at the face's representative,
 //! the same settings proposed the vertex `w = (1, 0, 0, 0, 0)` over and over.
 
-use upright_ioc::bilevel::{run, BilevelSettings, LowerLevel, LowerOutcome, Surrogate};
+use upright_ioc::bilevel::{
+    run, BilevelSettings, LowerLevel, LowerOutcome, LowerStatus, Surrogate,
+};
 use upright_ioc::{BayesSettings, OptimizerKind, OptimizerSettings, TrustRegionSettings};
+use upright_ocp::SolveStatus;
 
 const TRUTH: [f64; 5] = [0.1, 0.3, 0.2, 0.25, 0.15];
 
@@ -40,7 +43,7 @@ impl LowerLevel for Valley {
         let corner: f64 = w.iter().map(|x| x.powi(4)).sum();
         LowerOutcome {
             loss: Some(2.3e-3 + q.sqrt() + 0.05 * corner),
-            status: "optimal".into(),
+            status: LowerStatus::Solved(SolveStatus::Optimal),
             iterations: 1,
             warm: None,
         }

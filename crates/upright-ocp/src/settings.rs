@@ -18,6 +18,9 @@ pub enum Scheme {
 }
 
 impl Scheme {
+    /// Every scheme.
+    pub const ALL: [Scheme; 3] = [Scheme::Euler, Scheme::Trapezoidal, Scheme::HermiteSimpson];
+
     /// The name used on the command line and in files.
     pub fn name(&self) -> &'static str {
         match self {
@@ -190,6 +193,9 @@ pub enum Backend {
 }
 
 impl Backend {
+    /// Every backend (IPOPT needs the `ipopt` feature to run).
+    pub const ALL: [Backend; 2] = [Backend::Ripopt, Backend::Ipopt];
+
     /// The name used on the command line.
     pub fn name(&self) -> &'static str {
         match self {
@@ -217,6 +223,19 @@ pub enum HessianMode {
     Exact,
     /// Limited-memory BFGS approximation by the solver.
     LimitedMemory,
+}
+
+impl HessianMode {
+    /// Every mode.
+    pub const ALL: [HessianMode; 2] = [HessianMode::Exact, HessianMode::LimitedMemory];
+
+    /// The name used on the command line and in files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            HessianMode::Exact => "exact",
+            HessianMode::LimitedMemory => "limited-memory",
+        }
+    }
 }
 
 /// Settings of one NLP solve (may change between solves of one transcription).

@@ -49,6 +49,26 @@ impl SolveStatus {
     }
 }
 
+impl SolveStatus {
+    /// Every status, in taxonomy order.
+    pub const ALL: [SolveStatus; 9] = [
+        SolveStatus::Optimal,
+        SolveStatus::Acceptable,
+        SolveStatus::Infeasible,
+        SolveStatus::InfeasibleSuspected,
+        SolveStatus::MaxIterations,
+        SolveStatus::TimeLimit,
+        SolveStatus::EvaluationError,
+        SolveStatus::NumericalError,
+        SolveStatus::Stopped,
+    ];
+
+    /// The status named `name` (as [`SolveStatus::name`] writes it).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
 impl std::fmt::Display for SolveStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

@@ -13,8 +13,8 @@ use crate::path_taylor::PathCache;
 use upright_model::muscle::{DeGrooteFregly, Tendon};
 use upright_model::Model;
 use upright_ocp::{
-    Bounds, Ocp, OcpFunctions, OcpSpec, Point, Scalar, Scheme, SolverSettings, Trajectory,
-    Transcription, TranscriptionSettings,
+    Bounds, Ocp, OcpFunctions, OcpSpec, Point, Scalar, Scheme, SolveStatus, SolverSettings,
+    Trajectory, Transcription, TranscriptionSettings,
 };
 
 /// The problem's functions at one posture.
@@ -32,7 +32,7 @@ pub struct StaticPosture {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PostureSolution {
     /// Solver status.
-    pub status: String,
+    pub status: SolveStatus,
     /// Whether it converged.
     pub converged: bool,
     /// Activation per muscle (model order).
@@ -173,7 +173,7 @@ impl StaticPosture {
             })
             .collect();
         Ok(PostureSolution {
-            status: sol.status.to_string(),
+            status: sol.status,
             converged: sol.converged(),
             activations: x[..nm].to_vec(),
             normalized_tendon_forces: forces

@@ -4,7 +4,7 @@
 //! `BACKEND=ipopt` (with the `ipopt` feature); `PRINT` the solver print level.
 
 use std::time::Instant;
-use upright_study::predict::prepare;
+use upright_study::prepare::prepare;
 use upright_study::study::Study;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

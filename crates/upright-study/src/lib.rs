@@ -1,14 +1,23 @@
-//! Where the model meets the optimiser: tasks and goals on a musculoskeletal model become
-//! optimal control problems (in progress: the torque-driven implicit formulation).
+//! Studies: what a person writes (a TOML study file) turned into predictions and their
+//! files.
+//!
+//! Owns the study-file format ([`study`], checked completely before anything is
+//! simulated), the one prediction pipeline ([`prepare`]: parameters, model changes, end
+//! postures, the formulation chosen once, transcription, first guess), the result folder
+//! ([`results`], [`output`]), sweeps ([`sweep_run`], [`sweep_table`]), the static posture
+//! command ([`static_results`]), the squat-to-stand IOC case ([`ioc_squat`]), and for now
+//! the processing of measured data and validation ([`process`], [`analysis`]) and the
+//! HTML report ([`report`]).
+//!
+//! Must not know: how a formulation, goal or constraint computes its functions
+//! (`upright-problem`), how a problem is transcribed and solved (`upright-ocp`), the
+//! physics (`upright-model`, `upright-sim`), or the command line (`upright-cli`).
 #![warn(missing_docs)]
 
 pub mod analysis;
 pub mod ioc_squat;
-pub mod muscle_predict;
-pub mod muscle_results;
 pub mod output;
-pub mod predict;
-mod prepare_common;
+pub mod prepare;
 pub mod process;
 pub mod report;
 pub mod results;

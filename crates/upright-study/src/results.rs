@@ -1,22 +1,79 @@
-//! The result folder of one prediction: `solution.sto`, `timeseries.csv`,
-//! `summary.json`, written whether or not the solve converged.
+//! The result folder of one prediction, whatever its formulation: `solution.sto`,
+//! `timeseries.csv`, `summary.json`, written whether or not the solve converged.
+//!
+//! The formulation decides what the trajectory file and the time series hold (the
+//! torque-driven layout of [`crate::output::layout`] with reaction forces and peaks per
+//! side, or the muscle-driven one of [`crate::output::muscle_files`] with each muscle's
+//! states and forces); the summary and its run information are made here, once.
 
-use crate::output::{motion_figures, write_sto, ContactGroups, RunInfo, Side, Summary, TimeSeries};
-use crate::predict::Prepared;
+use crate::output::muscle_files::{sto_table, timeseries_csv};
+use crate::output::{
+    motion_figures, ContactGroups, MocoLayout, MocoTable, MotionFigures, MuscleSettings, RunInfo,
+    Summary, TimeSeries,
+};
+use crate::prepare::Prepared;
+use std::collections::BTreeMap;
 use std::path::Path;
-use upright_ocp::Solution;
+use upright_ocp::{Solution, Trajectory};
+use upright_problem::{AnyFormulation, Formulation};
 
-/// The sides of `prepared`'s study (left/right when it names none).
-pub fn sides(prepared: &Prepared) -> Vec<Side> {
-    if prepared.study.sides.is_empty() {
-        Side::left_right()
-    } else {
-        prepared
-            .study
-            .sides
-            .iter()
-            .map(|(label, suffix)| Side::new(label, suffix))
-            .collect()
+/// What a result folder holds besides `summary.json`, and what the summary takes from
+/// the motion.
+struct ResultFiles {
+    sto: MocoTable,
+    timeseries: String,
+    figures: MotionFigures,
+    /// The sides the figures are per (label, coordinate suffix).
+    sides: Vec<(String, String)>,
+    muscles: Option<MuscleSettings>,
+}
+
+/// The files of `traj` as `prepared`'s formulation lays them out; `metadata` goes into
+/// the `.sto` header.
+fn result_files(
+    prepared: &Prepared,
+    traj: &Trajectory,
+    metadata: &[(String, String)],
+) -> Result<ResultFiles, String> {
+    let text = |e: crate::output::OutputError| e.to_string();
+    match prepared.formulation() {
+        AnyFormulation::Torque(f) => {
+            let model = f.model();
+            let sto = MocoLayout::torque_driven(model, &[])
+                .table(model, traj, metadata)
+                .map_err(text)?;
+            let sides = prepared.sides();
+            let groups = ContactGroups::new(model, &sides).map_err(text)?;
+            let series = TimeSeries::compute(model, traj, &groups).map_err(text)?;
+            let figures = motion_figures(&series, &sides).map_err(text)?;
+            Ok(ResultFiles {
+                sto,
+                timeseries: series.to_csv(),
+                figures,
+                sides: sides
+                    .iter()
+                    .map(|s| (s.label.clone(), s.suffix.clone()))
+                    .collect(),
+                muscles: None,
+            })
+        }
+        AnyFormulation::Muscle(f) => {
+            let m = f.model();
+            Ok(ResultFiles {
+                sto: sto_table(f, traj, metadata),
+                timeseries: timeseries_csv(f, traj),
+                figures: MotionFigures {
+                    body_weight_newtons: m.total_mass() * m.gravity.norm(),
+                    seat_off_time: None,
+                    peaks: BTreeMap::new(),
+                },
+                sides: Vec::new(),
+                muscles: Some(MuscleSettings::new(
+                    m.muscles.iter().map(|mu| mu.name.as_str()),
+                    f.muscles(),
+                )),
+            })
+        }
     }
 }
 
@@ -27,23 +84,23 @@ pub fn write_results(
     solution: &Solution,
 ) -> Result<Summary, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-    let model = &prepared.model;
     let traj = solution.reached();
     let meta = vec![
         ("status".to_string(), solution.status.to_string()),
         ("objective".to_string(), format!("{:e}", solution.objective)),
     ];
-    write_sto(&dir.join("solution.sto"), model, traj, &meta).map_err(|e| e.to_string())?;
-    let sides = sides(prepared);
-    let groups = ContactGroups::new(model, &sides).map_err(|e| e.to_string())?;
-    let series = TimeSeries::compute(model, traj, &groups).map_err(|e| e.to_string())?;
-    series
-        .write_csv(&dir.join("timeseries.csv"))
+    let files = result_files(prepared, traj, &meta)?;
+    files
+        .sto
+        .write(&dir.join("solution.sto"))
         .map_err(|e| e.to_string())?;
-    let figures = motion_figures(&series, &sides).map_err(|e| e.to_string())?;
-    let mut summary = Summary::new(solution, &[], &figures);
+    let path = dir.join("timeseries.csv");
+    std::fs::write(&path, &files.timeseries)
+        .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    let mut summary = Summary::new(solution, &[], &files.figures);
     summary.parameters = prepared.parameters.iter().cloned().collect();
-    summary.run = Some(run_info(prepared, solution, &sides));
+    summary.run = Some(run_info(prepared, solution, files.sides));
+    summary.muscles = files.muscles;
     summary
         .write(&dir.join("summary.json"))
         .map_err(|e| e.to_string())?;
@@ -51,16 +108,13 @@ pub fn write_results(
 }
 
 /// How `solution` was made from `prepared`.
-fn run_info(prepared: &Prepared, solution: &Solution, sides: &[Side]) -> RunInfo {
+fn run_info(prepared: &Prepared, solution: &Solution, sides: Vec<(String, String)>) -> RunInfo {
     let model = prepared.study.model_path();
     let model = std::fs::canonicalize(&model).unwrap_or(model);
     RunInfo {
         study_file: prepared.study.source.display().to_string(),
         model_file: model.display().to_string(),
-        sides: sides
-            .iter()
-            .map(|s| (s.label.clone(), s.suffix.clone()))
-            .collect(),
+        sides,
         backend: solution.backend.clone(),
         backend_status: solution.backend_status.clone(),
         transcription: solution.scheme.name().to_string(),

@@ -2,13 +2,15 @@
 //! hold the task's start or end posture with the least `Σ a²` (see
 //! [`crate::static_posture`]), as `static.json`.
 
-use crate::muscle_predict::prepare_muscle;
+use crate::prepare::prepare;
 use crate::study::Study;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 use upright_model::coordinate::MotionType;
+use upright_ocp::SolveStatus;
 use upright_problem::static_posture::StaticPosture;
+use upright_problem::Formulation;
 
 /// Which end of the study's task to hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,8 +51,8 @@ pub struct StaticResult {
     pub model_file: String,
     /// `start` (task.initial) or `end` (task.final).
     pub posture: String,
-    /// Solver status (`optimal`, ...).
-    pub status: String,
+    /// Solver status (written `optimal`, ...).
+    pub status: SolveStatus,
     /// Whether it converged.
     pub converged: bool,
     /// `Σ a²` over the muscles.
@@ -90,15 +92,18 @@ pub fn solve_static(study: &Study, end: TaskEnd) -> Result<StaticResult, String>
             "{file}: `upright static` needs a `[muscles]` section (the study has none); accepted: a muscle-driven study such as studies/squat_to_stand_compliant.toml"
         ));
     }
-    let p = prepare_muscle(study, &[])?;
+    let p = prepare(study, &[])?;
+    let f = p.muscle().ok_or_else(|| {
+        format!("{file}: `upright static` needs a muscle-driven study ([muscles] section)")
+    })?;
     let q = match end {
         TaskEnd::Start => p.task.q_start.clone(),
         TaskEnd::End => p.task.q_end.clone(),
     };
-    let muscles = p.functions.muscles().to_vec();
-    let problem = StaticPosture::new(p.model.clone(), muscles, q.clone())?;
+    let muscles = f.muscles().to_vec();
+    let problem = StaticPosture::new(f.model().clone(), muscles, q.clone())?;
     let s = problem.solve(&p.settings)?;
-    let m = &p.model;
+    let m = f.model();
     let names = m.dof_names();
     let mut coordinates = BTreeMap::new();
     let mut coordinates_deg = BTreeMap::new();

@@ -9,14 +9,14 @@
 //! members solved by an earlier run are read from their `solution.sto`). A member whose folder already has `summary.json` is finished and is
 //! not run again, so a sweep killed half-way loses nothing when restarted.
 
-use crate::output::{read_sto, Summary};
-use crate::predict::prepare;
+use crate::output::Summary;
+use crate::prepare::prepare;
 use crate::results::write_results;
 use crate::study::Study;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
-use upright_ocp::Trajectory;
+use upright_ocp::{SolveStatus, Trajectory};
 
 /// One member: its parameter values (name, SI value).
 pub type Member = Vec<(String, f64)>;
@@ -83,7 +83,7 @@ pub enum SweepEvent {
         /// Member index.
         index: usize,
         /// Its status.
-        status: String,
+        status: SolveStatus,
         /// Iterations.
         iterations: usize,
         /// Wall time of the member (s).
@@ -241,7 +241,7 @@ pub fn run_sweep(
             state.started[i] = true;
             state.done += 1;
             if let Ok(p) = prepare(study, m) {
-                if let Ok(t) = read_sto(&dir.join("solution.sto"), &p.model) {
+                if let Ok(t) = p.read_trajectory(&dir.join("solution.sto")) {
                     state.solved[i] = Some(Arc::new(t));
                 }
             }
@@ -286,7 +286,7 @@ pub fn run_sweep(
                 let left = (n - s.done) as f64 * mean / jobs.max(1) as f64;
                 report(&SweepEvent::Finished {
                     index: i,
-                    status: sol.status.to_string(),
+                    status: sol.status,
                     iterations: sol.iterations,
                     seconds,
                     done: s.done,
@@ -343,7 +343,7 @@ pub fn polish_sweep(
         let mut near: Vec<usize> = (0..members.len()).filter(|&j| j != i).collect();
         near.sort_by(|&a, &b| distance(members, i, a).total_cmp(&distance(members, i, b)));
         for &j in near.iter().take(2) {
-            let Ok(t) = read_sto(&dirs[j].join("solution.sto"), &p.model) else {
+            let Ok(t) = p.read_trajectory(&dirs[j].join("solution.sto")) else {
                 continue;
             };
             let mut progress = member_progress(i, report);

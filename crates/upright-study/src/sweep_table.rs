@@ -94,7 +94,7 @@ pub fn sweep_csv(results: &[MemberResult]) -> String {
     for r in results {
         let mut row: Vec<String> = r.member.iter().map(|(_, v)| format!("{v}")).collect();
         let s = &r.summary;
-        row.push(s.status.clone());
+        row.push(s.status.to_string());
         row.push(s.converged.to_string());
         row.push(s.iterations.to_string());
         row.push(format!("{}", s.objective));
@@ -215,7 +215,7 @@ mod tests {
             member: vec![("prosthesis.stiffness".into(), k)],
             dir: std::path::PathBuf::from("x"),
             summary: Summary {
-                status: "optimal".into(),
+                status: upright_ocp::SolveStatus::Optimal,
                 converged: true,
                 iterations: 10,
                 objective: 100.0,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
 use upright_model::{read_file, ReadOptions};
 use upright_study::output::Summary;
-use upright_study::predict::prepare;
+use upright_study::prepare::prepare;
 use upright_study::results::write_results;
 use upright_study::study::{solve_posture, Study};
 
@@ -45,7 +45,7 @@ fn nominal_amputee_study_on_a_coarse_mesh() {
         sol.iterations
     );
     let back = Summary::read(&dir.join("summary.json")).unwrap();
-    assert_eq!(back.status, "optimal");
+    assert_eq!(back.status, upright_ocp::SolveStatus::Optimal);
     assert!(back.converged);
     assert_eq!(back.peaks.len(), 2, "amputated and intact");
     assert!((back.objective - summary.objective).abs() < 1e-9);
@@ -91,7 +91,7 @@ fn nominal_amputee_study_on_a_coarse_mesh() {
     }
 
     // The sphere-force bounds hold at every mesh point (and midpoint), in newtons.
-    let pm = &p.model;
+    let pm = p.model();
     let na = pm.actuators.len();
     for (k, t) in traj.times.iter().enumerate() {
         let (x, c) = (&traj.states[k], &traj.controls[k]);

@@ -7,9 +7,9 @@ use std::collections::HashMap;
 use std::path::Path;
 use upright_model::dynamics::{inverse_dynamics, ForceSet};
 use upright_model::path::partial_moment_arms;
-use upright_study::muscle_predict::prepare_muscle;
-use upright_study::muscle_results::write_muscle_results;
 use upright_study::output::{Block, MocoTable, Summary};
+use upright_study::prepare::prepare;
+use upright_study::results::write_results;
 use upright_study::study::Study;
 
 mod common;
@@ -41,7 +41,7 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
     }
     let mut study = Study::read(&repo("studies/squat_to_stand_effort.toml")).unwrap();
     study.mesh.as_mut().unwrap().intervals = 8;
-    let p = prepare_muscle(&study, &[]).unwrap();
+    let p = prepare(&study, &[]).unwrap();
     let sol = p.solve(None, None).unwrap();
     assert!(
         sol.converged(),
@@ -50,7 +50,7 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
         sol.iterations
     );
     let dir = std::env::temp_dir().join(format!("upright-squat-test-{}", std::process::id()));
-    write_muscle_results(&dir, &p, &sol).unwrap();
+    write_results(&dir, &p, &sol).unwrap();
     let back = Summary::read(&dir.join("summary.json")).unwrap();
     assert!(back.converged);
     assert!(back.objective > 0.0 && back.objective.is_finite());
@@ -108,7 +108,7 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
     assert_eq!(table.block(Block::Slacks), &["gamma_cid4_p0".to_string()]);
     let lambda = table.column(Block::Multipliers, "lambda_cid4_p0").unwrap();
     let gamma = table.column(Block::Slacks, "gamma_cid4_p0").unwrap();
-    let m = &p.model;
+    let m = p.model();
     let cp = &m.couplers[0];
     let traj = sol.reached();
     let (n, nm) = (m.ndof(), m.muscles.len());
@@ -121,7 +121,7 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
         let udot = &c[nm..nm + n];
         let id = inverse_dynamics(m, &x[..n], &x[n..2 * n], udot, None, ForceSet::default());
         let q_full = &id.kinematics.state.q;
-        let tendon = p.functions.point(x, c).tendon_force;
+        let tendon = p.muscle().unwrap().point(x, c).tendon_force;
         let arms = partial_moment_arms(m, q_full, cp.independent);
         let muscle: f64 = arms.iter().zip(&tendon).map(|(r, f)| r * f).sum();
         let residual = id.full[cp.independent] - muscle;
@@ -145,7 +145,7 @@ fn effort_study_converges_on_a_coarse_mesh_and_its_files_hold_the_residuals() {
     // grid point, and the per-muscle moments add up to the totals.
     let csv = read_csv(&dir.join("timeseries.csv"));
     assert!(csv.contains_key("soleus_r_activation"));
-    let muscles: Vec<String> = p.model.muscles.iter().map(|m| m.name.clone()).collect();
+    let muscles: Vec<String> = p.model().muscles.iter().map(|m| m.name.clone()).collect();
     for d in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"] {
         let total = &csv[&format!("{d}_muscle_moment_Nm")];
         let id = &csv[&format!("{d}_inverse_dynamics_moment_Nm")];
@@ -196,7 +196,7 @@ fn study_with(muscles: &str) -> Result<(), String> {
     let mut study =
         Study::parse(&changed, &file.display().to_string()).map_err(|e| e.to_string())?;
     study.source = file;
-    prepare_muscle(&study, &[]).map(|_| ())
+    prepare(&study, &[]).map(|_| ())
 }
 
 #[test]
@@ -263,8 +263,8 @@ fn profile_one_point() {
         return;
     }
     let study = Study::read(&repo("studies/squat_to_stand_effort.toml")).unwrap();
-    let p = prepare_muscle(&study, &[]).unwrap();
-    let f = &p.functions;
+    let p = prepare(&study, &[]).unwrap();
+    let f = p.muscle().unwrap();
     let m = f.model();
     let x: Vec<f64> = [-1.1, -1.3, 0.25, 0.7, -1.2, 0.4]
         .into_iter()
@@ -343,9 +343,9 @@ fn static_postures_hold_squat_and_standing() {
         return;
     }
     let study = Study::read(&repo("studies/squat_to_stand_compliant.toml")).unwrap();
-    let p = prepare_muscle(&study, &[]).unwrap();
-    let model = p.model.clone();
-    let muscles = p.functions.muscles().to_vec();
+    let p = prepare(&study, &[]).unwrap();
+    let model = p.model().clone();
+    let muscles = p.muscle().unwrap().muscles().to_vec();
     for (label, q) in [
         ("squat", p.task.q_start.clone()),
         ("standing", p.task.q_end.clone()),

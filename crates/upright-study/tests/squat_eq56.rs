@@ -4,7 +4,7 @@
 //! recomputed from the solution by Simpson's rule, independently of the integrand code.
 
 use upright_model::dynamics::{center_of_mass, kinematics};
-use upright_study::muscle_predict::prepare_muscle;
+use upright_study::prepare::prepare;
 use upright_study::study::Study;
 
 mod common;
@@ -28,7 +28,7 @@ fn eq56_study_holds_its_end_conditions_and_reports_its_goals() {
     }
     let mut study = Study::read(&repo("studies/squat_to_stand_eq56.toml")).unwrap();
     study.mesh.as_mut().unwrap().intervals = 8;
-    let p = prepare_muscle(&study, &[]).unwrap();
+    let p = prepare(&study, &[]).unwrap();
     let (start, end) = (&p.task.statics.start, &p.task.statics.end);
     let (Some(start), Some(end)) = (start, end) else {
         panic!("static postures at both ends");
@@ -36,9 +36,9 @@ fn eq56_study_holds_its_end_conditions_and_reports_its_goals() {
     let sol = p.solve(None, None).unwrap();
     assert!(sol.converged(), "{} after {}", sol.status, sol.iterations);
     let tr = sol.trajectory().unwrap();
-    let m = &p.model;
+    let m = p.model();
     let (n, nm) = (m.ndof(), m.muscles.len());
-    let compliant = p.functions.compliant();
+    let compliant = p.muscle().unwrap().compliant();
     assert_eq!(compliant.len(), nm);
     let last = tr.states.len() - 1;
     for (label, row, stat) in [("start", 0, start), ("end", last, end)] {
@@ -109,7 +109,7 @@ fn eq56_goals_and_constraints_are_refused_by_the_torque_driven_pipeline() {
     let file = dir.join("bad.toml");
     std::fs::write(&file, text).unwrap();
     let study = Study::read(&file).unwrap();
-    let e = match upright_study::predict::prepare(&study, &[]) {
+    let e = match upright_study::prepare::prepare(&study, &[]) {
         Err(e) => e,
         Ok(_) => panic!("a muscle goal on a torque-driven study was accepted"),
     };

@@ -15,9 +15,9 @@ use super::data::{
     Noise, Recording,
 };
 use super::study::SquatIocStudy;
-use crate::muscle_predict::prepare_muscle;
+use crate::prepare::prepare;
 use crate::study::Study;
-use upright_ioc::bilevel::{LowerLevel, LowerOutcome};
+use upright_ioc::bilevel::{LowerLevel, LowerOutcome, LowerStatus};
 use upright_ioc::general::LowerStart;
 use upright_ocp::{
     NlpStart, Ocp, Parallelism, Solution, SolverSettings, Trajectory, Transcription,
@@ -187,16 +187,25 @@ impl SquatCase {
                 study.goals.iter().map(|g| g.name()).collect::<Vec<_>>().join(", ")
             ));
         }
-        let p = prepare_muscle(&study, &[])?;
+        let p = prepare(&study, &[])?;
+        let functions = p
+            .muscle()
+            .ok_or_else(|| {
+                format!(
+                    "{file}: the lower-level study {} must be muscle-driven ([muscles] section)",
+                    path.display()
+                )
+            })?
+            .clone();
         let mut ts = p.transcription.settings().clone();
         // The solves of a batch already run on every core: one solve keeps to its thread.
         ts.parallel = Parallelism::Never;
         let mut solver = p.settings.clone();
         solver.max_iterations = s.lower.max_iterations;
         solver.max_wall_seconds = s.lower.max_seconds;
-        let n = p.model.ndof();
+        let n = p.model().ndof();
         let predictor = Predictor {
-            functions: p.functions.clone(),
+            functions,
             task: p.task.clone(),
             transcription: ts,
             solver,
@@ -214,7 +223,12 @@ impl SquatCase {
             )
         })?;
         let (q, u) = coordinates(tr, n);
-        let names: Vec<String> = p.model.dof_names().iter().map(|s| s.to_string()).collect();
+        let names: Vec<String> = p
+            .model()
+            .dof_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         let t = &s.truth;
         let r = Recording {
             noise: t.noise_deg.to_radians(),
@@ -235,7 +249,7 @@ impl SquatCase {
             s.loss.angles / total,
         )];
         if s.loss.activations > 0.0 {
-            let muscles: Vec<String> = p.model.muscles.iter().map(|m| m.name.clone()).collect();
+            let muscles: Vec<String> = p.model().muscles.iter().map(|m| m.name.clone()).collect();
             let a = activations(tr, n, muscles.len());
             // The EMG noise has its own random stream, apart from the angles'.
             let noise = Noise {
@@ -409,13 +423,13 @@ impl LowerLevel for SquatCase {
         match result {
             Ok(s) => LowerOutcome {
                 loss: s.trajectory().map(|tr| self.loss(tr)),
-                status: s.status.name().to_string(),
+                status: LowerStatus::Solved(s.status),
                 iterations: spent + s.iterations,
                 warm: s.converged().then(|| s.warm_start().clone()),
             },
             Err(e) => LowerOutcome {
                 loss: None,
-                status: e.replace(',', ";"),
+                status: LowerStatus::Failed(e.replace(',', ";")),
                 iterations: 0,
                 warm: None,
             },

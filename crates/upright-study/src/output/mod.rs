@@ -7,12 +7,14 @@
 //! - [`series`]: coordinates, joint moments ([`moments`]), reaction forces and the
 //!   centre of mass per time.
 //! - [`side`]: sides of the body and their feet; [`peaks`]: peaks and seat-off.
+//! - [`muscle_files`]: the muscle-driven trajectory's `.sto` table and time series.
 //! - [`summary`]: the contents of `summary.json`; [`muscle_settings`]: its muscle
 //!   settings (activation dynamics and tendon per muscle).
 
 pub mod error;
 pub mod layout;
 pub mod moments;
+pub mod muscle_files;
 pub mod muscle_settings;
 mod nullable;
 mod number;

@@ -7,7 +7,7 @@ use super::peaks::{MotionFigures, SidePeaks};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
-use upright_ocp::Solution;
+use upright_ocp::{Solution, SolveStatus};
 
 /// Size of the nonlinear program.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -35,8 +35,8 @@ pub struct WorstViolation {
 /// back as NaN).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
-    /// How the solve ended (`optimal`, `acceptable`, `infeasible-suspected`, ...).
-    pub status: String,
+    /// How the solve ended (written `optimal`, `acceptable`, `infeasible-suspected`, ...).
+    pub status: SolveStatus,
     /// Whether it converged (optimal or acceptable).
     pub converged: bool,
     /// Solver iterations.
@@ -115,7 +115,7 @@ impl Summary {
     /// parameters are named `parameter_names` (in the trajectory's order).
     pub fn new(solution: &Solution, parameter_names: &[String], figures: &MotionFigures) -> Self {
         Self {
-            status: solution.status.to_string(),
+            status: solution.status,
             converged: solution.converged(),
             iterations: solution.iterations,
             objective: solution.objective,
@@ -193,7 +193,7 @@ mod tests {
             hip_flexion_peak_deg: 91.7,
         };
         Summary {
-            status: "optimal".into(),
+            status: SolveStatus::Optimal,
             converged: true,
             iterations: 42,
             objective: 1.25,
@@ -313,7 +313,7 @@ mod tests {
             peaks: example().peaks,
         };
         let s = Summary::new(&sol, &[], &figures);
-        assert_eq!(s.status, "optimal");
+        assert_eq!(s.status, SolveStatus::Optimal);
         assert!(s.converged);
         assert_eq!(s.iterations, sol.iterations);
         assert_eq!(s.nlp.variables, sol.nlp_variables);

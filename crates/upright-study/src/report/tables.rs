@@ -32,7 +32,7 @@ pub fn outcome(results: &[ReportResult]) -> String {
         let class = if r.summary.converged { "ok" } else { "failed" };
         format!(
             "<span class=\"{class}\">{}</span>",
-            escape(&r.summary.status)
+            escape(r.summary.status.name())
         )
     });
     row("iterations", &|r| r.summary.iterations.to_string());
@@ -136,7 +136,7 @@ pub fn failures(results: &[ReportResult]) -> String {
              Its worst constraint violations:</p><table class=\"violations\"><thead><tr>\
              <th>constraint</th><th>time (s)</th><th>violation</th></tr></thead><tbody>",
             escape(&r.label),
-            escape(&r.summary.status),
+            escape(r.summary.status.name()),
             r.summary.iterations,
             cell(r.summary.objective, 6)
         );

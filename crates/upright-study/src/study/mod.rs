@@ -17,16 +17,17 @@ mod sweep;
 mod task;
 
 pub use first_guess::{FirstGuess, ViaPosture};
-pub use mesh::{MeshSpec, Transcription};
+pub use mesh::MeshSpec;
 pub use muscles::{MuscleSpec, TendonChoice};
 pub use posture::{solve_posture, Phase, PostureSpec, Postures};
 pub use prosthesis::Prosthesis;
-pub use solver::{BackendName, HessianName, SolverSpec};
+pub use solver::SolverSpec;
 use std::collections::BTreeMap;
 pub use sweep::{Sweep, PARAMETERS};
 pub use task::{Duration, Task};
 pub use upright_problem::constraint::{AnyConstraint, Ends};
 pub use upright_problem::goal::{goal_types, AnyGoal};
+use upright_problem::FormulationKind;
 pub use upright_problem::Quantity;
 
 use serde::Deserialize;
@@ -60,6 +61,17 @@ pub struct Outputs {
     /// Default output folder, relative to the working directory (used when `--out` is
     /// not given).
     pub directory: Option<PathBuf>,
+}
+
+/// What [`Study::check_prediction`] found: the sections a prediction needs, checked.
+#[derive(Debug, Clone, Copy)]
+pub struct Checked<'a> {
+    /// The task.
+    pub task: &'a Task,
+    /// The mesh.
+    pub mesh: &'a MeshSpec,
+    /// The formulation.
+    pub kind: FormulationKind,
 }
 
 /// A study file.
@@ -128,9 +140,21 @@ impl Study {
         })
     }
 
-    /// The task and mesh of a prediction, after checking every value; the message names
-    /// the file and key.
-    pub fn check_prediction(&self) -> Result<(&Task, &MeshSpec), String> {
+    /// The formulation the study asks for: muscle-driven with a `[muscles]` section,
+    /// torque-driven without.
+    pub fn formulation_kind(&self) -> FormulationKind {
+        match &self.muscles {
+            None => FormulationKind::Torque,
+            Some(m) => FormulationKind::Muscle {
+                compliant: m.tendon == TendonChoice::Implicit,
+            },
+        }
+    }
+
+    /// The task, mesh and formulation of a prediction, after checking every value and
+    /// that the formulation takes every goal and constraint (nothing is read or simulated
+    /// yet); the message names the file and key.
+    pub fn check_prediction(&self) -> Result<Checked<'_>, String> {
         let file = self.source.display();
         let task = self.task.as_ref().ok_or_else(|| {
             format!("{file}: a prediction needs a [task] section (duration = <seconds>)")
@@ -164,7 +188,21 @@ impl Study {
         self.first_guess
             .check()
             .map_err(|e| format!("{file}: {e}"))?;
-        Ok((task, mesh))
+        let ga = task.guess_activation;
+        if !(0.0..=1.0).contains(&ga) {
+            return Err(format!(
+                "{file}: `task.guess_activation` = {ga}: accepted a number in [0, 1]"
+            ));
+        }
+        let kind = self.formulation_kind();
+        if self.prosthesis.is_some() && kind != FormulationKind::Torque {
+            return Err(format!(
+                "{file}: [prosthesis] is not supported in a muscle-driven prediction yet"
+            ));
+        }
+        kind.check_fit(&self.goals, &self.constraints)
+            .map_err(|e| format!("{file}: {e}"))?;
+        Ok(Checked { task, mesh, kind })
     }
 
     /// The end postures, or a message saying the study has none.

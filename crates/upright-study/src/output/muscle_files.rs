@@ -1,7 +1,7 @@
-//! The result folder of one muscle-driven prediction: `solution.sto` (MocoTrajectory
-//! layout, states and controls named as Moco names them), `timeseries.csv` (angles,
+//! The files of one muscle-driven prediction: `solution.sto` (MocoTrajectory layout,
+//! states and controls named as Moco names them) and `timeseries.csv` (angles,
 //! per-muscle activation, tendon force and moment about each coordinate, total joint
-//! moments) and `summary.json` (with each muscle's activation dynamics and tendon model).
+//! moments).
 //!
 //! Columns of `solution.sto`: states `/jointset/<joint>/<coordinate>/value` and `/speed`
 //! (independent coordinates, then coupled ones computed from them),
@@ -15,100 +15,18 @@
 //! coupled coordinates follow their independent ones exactly, so their speeds need no
 //! correction.
 
-use crate::muscle_predict::MusclePrepared;
-use crate::output::layout::coordinate_path;
-use crate::output::{Block, MocoTable, MuscleSettings, RunInfo, Summary};
-use std::collections::BTreeMap;
+use super::layout::coordinate_path;
+use super::sto::{Block, MocoTable};
 use std::fmt::Write as _;
-use std::path::Path;
 use upright_model::dynamics::{coupler_multipliers, expand, inverse_dynamics, ForceSet};
 use upright_model::path::partial_moment_arms;
-use upright_ocp::{Solution, Trajectory};
-
-/// Writes the three files of `solution` into `dir` (created) and returns the summary.
-pub fn write_muscle_results(
-    dir: &Path,
-    prepared: &MusclePrepared,
-    solution: &Solution,
-) -> Result<Summary, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-    let traj = solution.reached();
-    let meta = vec![
-        ("status".to_string(), solution.status.to_string()),
-        ("objective".to_string(), format!("{:e}", solution.objective)),
-    ];
-    let table = sto_table(prepared, traj, &meta);
-    table
-        .write(&dir.join("solution.sto"))
-        .map_err(|e| e.to_string())?;
-    let csv = timeseries_csv(prepared, traj);
-    let path = dir.join("timeseries.csv");
-    std::fs::write(&path, csv).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-    let m = &prepared.model;
-    let mut summary = Summary {
-        status: solution.status.to_string(),
-        converged: solution.converged(),
-        iterations: solution.iterations,
-        objective: solution.objective,
-        goals: solution
-            .terms
-            .iter()
-            .map(|t| (t.name.clone(), t.weighted))
-            .collect(),
-        solve_seconds: solution.timings.total_seconds,
-        nlp: crate::output::summary::NlpSize {
-            variables: solution.nlp_variables,
-            constraints: solution.nlp_constraints,
-        },
-        body_weight_newtons: m.total_mass() * m.gravity.norm(),
-        seat_off_time: None,
-        peaks: BTreeMap::new(),
-        parameters: prepared.parameters.iter().cloned().collect(),
-        worst_violations: solution
-            .worst_violations
-            .iter()
-            .map(|v| crate::output::summary::WorstViolation {
-                description: v.description.clone(),
-                time: v.time,
-                amount: v.amount,
-            })
-            .collect(),
-        run: None,
-        muscles: Some(MuscleSettings::new(
-            m.muscles.iter().map(|mu| mu.name.as_str()),
-            prepared.functions.muscles(),
-        )),
-    };
-    let model_file = prepared.study.model_path();
-    let model_file = std::fs::canonicalize(&model_file).unwrap_or(model_file);
-    summary.run = Some(RunInfo {
-        study_file: prepared.study.source.display().to_string(),
-        model_file: model_file.display().to_string(),
-        sides: Vec::new(),
-        backend: solution.backend.clone(),
-        backend_status: solution.backend_status.clone(),
-        transcription: solution.scheme.name().to_string(),
-        intervals: solution.intervals,
-        tolerance: prepared.settings.tolerance,
-        max_violation: solution.max_violation,
-        setup_seconds: solution.timings.setup_seconds,
-        evaluation_seconds: solution.timings.evaluation_seconds,
-        solver_seconds: solution.timings.solver_seconds,
-    });
-    summary
-        .write(&dir.join("summary.json"))
-        .map_err(|e| e.to_string())?;
-    Ok(summary)
-}
+use upright_ocp::Trajectory;
+use upright_problem::formulation::muscle::MuscleDriven;
+use upright_problem::Formulation;
 
 /// The MocoTrajectory table of `traj`.
-pub fn sto_table(
-    prepared: &MusclePrepared,
-    traj: &Trajectory,
-    metadata: &[(String, String)],
-) -> MocoTable {
-    let m = &prepared.model;
-    let f = &prepared.functions;
+pub fn sto_table(f: &MuscleDriven, traj: &Trajectory, metadata: &[(String, String)]) -> MocoTable {
+    let m = f.model();
     let n = m.ndof();
     let nm = m.muscles.len();
     let na = m.actuators.len();
@@ -169,7 +87,7 @@ pub fn sto_table(
         row.extend(dependent.iter().map(|&(d, _)| full.qd[d]));
         row.extend_from_slice(&c[..nm + na]);
         if !m.couplers.is_empty() {
-            row.extend(multipliers_at(prepared, x, c, &full.q));
+            row.extend(multipliers_at(f, x, c, &full.q));
         }
         row.extend_from_slice(udot);
         row.extend_from_slice(&c[nm + na + n..nm + na + n + nc]);
@@ -183,8 +101,8 @@ pub fn sto_table(
 /// Each coupler's multiplier at state `x`, control `c` (full coordinates `q_full`): the
 /// inverse-dynamics force its dependent coordinate needs, minus the muscles' force about
 /// that coordinate alone.
-fn multipliers_at(prepared: &MusclePrepared, x: &[f64], c: &[f64], q_full: &[f64]) -> Vec<f64> {
-    let m = &prepared.model;
+fn multipliers_at(f: &MuscleDriven, x: &[f64], c: &[f64], q_full: &[f64]) -> Vec<f64> {
+    let m = f.model();
     let (n, nm, na) = (m.ndof(), m.muscles.len(), m.actuators.len());
     let controls = (na > 0).then(|| &c[nm..nm + na]);
     let id = inverse_dynamics(
@@ -195,7 +113,7 @@ fn multipliers_at(prepared: &MusclePrepared, x: &[f64], c: &[f64], q_full: &[f64
         controls,
         ForceSet::default(),
     );
-    let tendon = prepared.functions.point(x, c).tendon_force;
+    let tendon = f.point(x, c).tendon_force;
     let mut residual = id.full;
     for cp in &m.couplers {
         let arms = partial_moment_arms(m, q_full, cp.dependent);
@@ -208,10 +126,9 @@ fn multipliers_at(prepared: &MusclePrepared, x: &[f64], c: &[f64], q_full: &[f64
 /// muscle its excitation, activation, tendon force (N), normalised fibre length and
 /// velocity, active and passive fibre force (N) and moment about each coordinate (N·m); per coordinate the total muscle (and actuator)
 /// moment and the inverse-dynamics moment it must equal.
-pub fn timeseries_csv(prepared: &MusclePrepared, traj: &Trajectory) -> String {
+pub fn timeseries_csv(f: &MuscleDriven, traj: &Trajectory) -> String {
     use upright_model::coordinate::MotionType;
-    let m = &prepared.model;
-    let f = &prepared.functions;
+    let m = f.model();
     let n = m.ndof();
     let nm = m.muscles.len();
     let na = m.actuators.len();

@@ -1,0 +1,267 @@
+//! A study turned into a solvable prediction, one pipeline for every formulation: the
+//! parameters applied, the study checked completely (values, and every goal and
+//! constraint against the formulation) before anything is simulated, the model read and
+//! changed, the formulation bound (names resolved against the model), the end postures
+//! found, the problem transcribed and the first guess built.
+//!
+//! The formulation is chosen here, once: a study with a `[muscles]` section is
+//! muscle-driven, any other torque-driven. Everything after that goes through
+//! [`upright_problem::Formulation`].
+
+mod ends;
+mod path;
+
+use crate::output::Side;
+use crate::study::Study;
+use std::path::Path;
+use upright_model::{read_file, Model, ReadOptions};
+use upright_ocp::{NlpStart, Ocp, Progress, Solution, SolverSettings, Trajectory, Transcription};
+use upright_problem::formulation::muscle::MuscleDriven;
+use upright_problem::formulation::torque::TorqueDriven;
+use upright_problem::{AnyFormulation, Formulation, FormulationKind, Requests, Task};
+
+/// Everything needed to solve one prediction and write its results; `Sync`, so that
+/// several solves (from different starts) may share it.
+#[derive(Debug)]
+pub struct Prepared {
+    /// The study with its parameters applied.
+    pub study: Study,
+    /// The parameters applied (name, SI value), in order.
+    pub parameters: Vec<(String, f64)>,
+    /// The task handed to the formulation (postures, bounds, static postures).
+    pub task: Task,
+    /// The transcribed problem (its functions are the formulation).
+    pub transcription: Transcription<AnyFormulation>,
+    /// The first guess.
+    pub guess: Trajectory,
+    /// Solver settings.
+    pub settings: SolverSettings,
+    /// The spheres (indices into the model's spheres) a first guess keeps on the floor.
+    pub planted: Vec<usize>,
+}
+
+/// `study` with `parameters` (name, SI value) applied, and its file name for messages.
+fn with_parameters(study: &Study, parameters: &[(String, f64)]) -> Result<(String, Study), String> {
+    let file = study.source.display().to_string();
+    let mut study = study.clone();
+    for (k, v) in parameters {
+        study
+            .set_parameter(k, *v)
+            .map_err(|e| format!("{file}: {e}"))?;
+    }
+    Ok((file, study))
+}
+
+/// Index of coordinate `name` in `model`, or a message (starting with `key`) listing the
+/// coordinates.
+fn dof(model: &Model, name: &str, key: &str) -> Result<usize, String> {
+    model.dof_index(name).ok_or_else(|| {
+        format!(
+            "{key}: model `{}` has no coordinate `{name}`; it has: {}",
+            model.name,
+            model.dof_names().join(", ")
+        )
+    })
+}
+
+/// The spheres a first guess keeps planted: `task.planted`, or the spheres of the
+/// contact-force constraints. Messages start with `file`.
+fn planted_spheres(
+    model: &Model,
+    named: &[String],
+    requests: &Requests,
+    file: &str,
+) -> Result<Vec<usize>, String> {
+    let (names, where_): (Vec<String>, &str) = if named.is_empty() {
+        let n = requests
+            .sphere_forces
+            .iter()
+            .map(|(n, _)| n.clone())
+            .collect();
+        (n, "constraints (contact-force spheres)")
+    } else {
+        (named.to_vec(), "task.planted")
+    };
+    let known: Vec<&str> = model.spheres.iter().map(|s| s.name.as_str()).collect();
+    names
+        .iter()
+        .map(|n| {
+            model
+                .spheres
+                .iter()
+                .position(|s| &s.name == n)
+                .ok_or_else(|| {
+                    format!(
+                        "{file}: {where_}: model `{}` has no contact sphere `{n}`; it has: {}",
+                        model.name,
+                        known.join(", ")
+                    )
+                })
+        })
+        .collect()
+}
+
+/// Applies `parameters` to `study` and builds the problem; every message names the study
+/// file and what is wrong.
+pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, String> {
+    let (file, study) = with_parameters(study, parameters)?;
+    let checked = study.check_prediction()?;
+    let (task_spec, mesh) = (checked.task.clone(), checked.mesh.clone());
+    let mut model =
+        read_file(study.model_path(), ReadOptions::default()).map_err(|e| e.to_string())?;
+    if let Some(p) = &study.prosthesis {
+        p.apply(&mut model).map_err(|e| format!("{file}: {e}"))?;
+    }
+    let requests =
+        Requests::gather(&model, &study.constraints).map_err(|e| format!("{file}: {e}"))?;
+    let formulation = match &study.muscles {
+        None => {
+            TorqueDriven::new(model.clone(), &requests, &study.goals).map(AnyFormulation::Torque)
+        }
+        Some(spec) => {
+            let muscles = spec.apply(&model).map_err(|e| format!("{file}: {e}"))?;
+            MuscleDriven::new(model.clone(), muscles, &requests, &study.goals)
+                .map(AnyFormulation::Muscle)
+        }
+    }
+    .map_err(|e| format!("{file}: {e}"))?;
+    debug_assert_eq!(formulation.kind(), checked.kind);
+    let free_at_end = task_spec
+        .free_at_end
+        .iter()
+        .map(|n| dof(&model, n, &format!("{file}: task.free_at_end")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let planted = planted_spheres(&model, &task_spec.planted, &requests, &file)?;
+    let (q_start, mut q_end) = ends::end_postures(
+        &study,
+        &task_spec,
+        &model,
+        &requests.coordinate_bounds,
+        &file,
+    )?;
+    ends::keep_feet_in_place(&model, &q_start, &mut q_end, &free_at_end, &planted);
+    let settings = study.solver.settings();
+    let statics = formulation
+        .statics(&q_start, &q_end, requests.static_tendon_forces, &settings)
+        .map_err(|e| format!("{file}: {e}"))?;
+    let (dmin, dmax, dguess) = task_spec
+        .duration
+        .range()
+        .map_err(|e| format!("{file}: {e}"))?;
+    let task = Task {
+        duration: (dmin, dmax),
+        q_start,
+        q_end,
+        free_at_end,
+        coordinate_bounds: requests.coordinate_bounds.clone(),
+        max_acceleration: task_spec.max_acceleration,
+        statics,
+        guess_activation: task_spec.guess_activation,
+    };
+    let spec = formulation.spec(&task);
+    let ts = formulation.transcription_settings(mesh.scheme, mesh.intervals);
+    let ocp = Ocp::new(spec, formulation).map_err(|e| format!("{file}: {e}"))?;
+    let transcription = Transcription::new(ocp, ts).map_err(|e| format!("{file}: {e}"))?;
+    // The via postures are found on the problem's own model (the torque-driven one with
+    // its smooth friction law).
+    let f = transcription.ocp().functions();
+    let knots = path::knots(
+        f.model(),
+        &study.first_guess,
+        &task.q_start,
+        &task.q_end,
+        &planted,
+        &file,
+    )?;
+    let rows = 2 * mesh.intervals + 1;
+    let (times, qs) = path::through_knots(f.model(), &knots, &planted, rows, dguess);
+    let guess = f.guess(&task, &times, &qs);
+    Ok(Prepared {
+        parameters: parameters.to_vec(),
+        study,
+        task,
+        transcription,
+        guess,
+        settings,
+        planted,
+    })
+}
+
+impl Prepared {
+    /// The formulation (torque- or muscle-driven).
+    pub fn formulation(&self) -> &AnyFormulation {
+        self.transcription.ocp().functions()
+    }
+
+    /// The model as the problem uses it (prosthesis applied; the torque-driven problem's
+    /// with its smooth friction law).
+    pub fn model(&self) -> &Model {
+        self.formulation().model()
+    }
+
+    /// The muscle-driven formulation, if the study is muscle-driven.
+    pub fn muscle(&self) -> Option<&MuscleDriven> {
+        self.formulation().muscle()
+    }
+
+    /// Which formulation the study uses.
+    pub fn kind(&self) -> FormulationKind {
+        self.formulation().kind()
+    }
+
+    /// The sides of the study's body (left/right when it names none).
+    pub fn sides(&self) -> Vec<Side> {
+        if self.study.sides.is_empty() {
+            Side::left_right()
+        } else {
+            self.study
+                .sides
+                .iter()
+                .map(|(label, suffix)| Side::new(label, suffix))
+                .collect()
+        }
+    }
+
+    /// The problem in one line: formulation, NLP size.
+    pub fn describe(&self) -> String {
+        format!(
+            "{}, {} variables, {} constraints",
+            self.formulation().describe(),
+            self.transcription.num_variables(),
+            self.transcription.num_constraints()
+        )
+    }
+
+    /// A trajectory of this problem read from a MocoTrajectory file (upright's own
+    /// `solution.sto`), to start a solve from.
+    pub fn read_trajectory(&self, path: &Path) -> Result<Trajectory, String> {
+        match self.formulation() {
+            AnyFormulation::Torque(f) => {
+                crate::output::read_sto(path, f.model()).map_err(|e| e.to_string())
+            }
+            AnyFormulation::Muscle(_) => Err(format!(
+                "{}: reading a muscle-driven trajectory is not supported yet; accepted: a torque-driven study's solution.sto",
+                path.display()
+            )),
+        }
+    }
+
+    /// Solves from the first guess, or from `start` (e.g. a neighbouring problem's
+    /// trajectory; primal only).
+    pub fn solve(
+        &self,
+        start: Option<&Trajectory>,
+        progress: Option<Progress<'_>>,
+    ) -> Result<Solution, String> {
+        let t = &self.transcription;
+        let x = t
+            .initial_point(start.unwrap_or(&self.guess))
+            .map_err(|e| e.to_string())?;
+        let start = NlpStart {
+            x,
+            multipliers: None,
+        };
+        t.solve_from(&start, &self.settings, progress, 0.0)
+            .map_err(|e| e.to_string())
+    }
+}
