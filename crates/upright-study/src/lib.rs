@@ -1,26 +1,27 @@
-//! Where the model meets the optimiser: tasks and goals on a musculoskeletal model become
-//! optimal control problems (in progress: the torque-driven implicit formulation).
+//! Studies: what a person writes (a TOML study file) turned into predictions and their
+//! files.
+//!
+//! Owns the study-file format ([`study`], checked completely before anything is
+//! simulated), the one prediction pipeline ([`prepare`]: parameters, model changes, end
+//! postures, the formulation chosen once, transcription, first guess), the result folder
+//! ([`results`], [`output`]), sweeps ([`sweep_run`], [`sweep_table`]), the static posture
+//! command ([`static_results`]), the squat-to-stand IOC case ([`ioc_squat`]), and for now
+//! the processing of measured data and validation ([`process`], [`analysis`]) and the
+//! HTML report ([`report`]).
+//!
+//! Must not know: how a formulation, goal or constraint computes its functions
+//! (`upright-problem`), how a problem is transcribed and solved (`upright-ocp`), the
+//! physics (`upright-model`, `upright-sim`), or the command line (`upright-cli`).
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod dynamics_taylor;
-pub mod guess;
 pub mod ioc_squat;
-pub mod muscle_driven;
-pub mod muscle_goals;
-pub mod muscle_predict;
-pub mod muscle_results;
 pub mod output;
-pub mod path_taylor;
-pub mod point_cache;
-pub mod predict;
-mod prepare_common;
+pub mod prepare;
 pub mod process;
 pub mod report;
 pub mod results;
-pub mod static_posture;
 pub mod static_results;
 pub mod study;
 pub mod sweep_run;
 pub mod sweep_table;
-pub mod torque_driven;

@@ -15,15 +15,16 @@ use super::data::{
     Noise, Recording,
 };
 use super::study::SquatIocStudy;
-use crate::muscle_driven::{MuscleDriven, MuscleTask};
-use crate::muscle_predict::prepare_muscle;
+use crate::prepare::prepare;
 use crate::study::Study;
-use upright_ioc::bilevel::{LowerLevel, LowerOutcome};
+use upright_ioc::bilevel::{LowerLevel, LowerOutcome, LowerStatus};
 use upright_ioc::general::LowerStart;
 use upright_ocp::{
     NlpStart, Ocp, Parallelism, Solution, SolverSettings, Trajectory, Transcription,
     TranscriptionSettings,
 };
+use upright_problem::formulation::muscle::MuscleDriven;
+use upright_problem::{Formulation, Task};
 
 /// Points of normalised time the loss compares.
 pub const POINTS: usize = 101;
@@ -32,26 +33,26 @@ pub const POINTS: usize = 101;
 #[derive(Debug, Clone)]
 struct Predictor {
     functions: MuscleDriven,
-    task: MuscleTask,
+    task: Task,
     transcription: TranscriptionSettings,
     solver: SolverSettings,
     guess: Trajectory,
-    /// Goal names and scales, in weight order.
-    goals: Vec<(String, f64)>,
+    /// Goal names, in weight order.
+    goals: Vec<String>,
     /// Coordinates of the model.
     ndof: usize,
 }
 
 impl Predictor {
     fn predict(&self, weights: &[f64], warm: Option<&NlpStart>) -> Result<Solution, String> {
-        let mut task = self.task.clone();
-        task.goal_factors = weights
+        let factors: Vec<f64> = weights
             .iter()
-            .zip(&self.goals)
-            .map(|(w, (_, s))| w * s)
+            .zip(self.functions.goals())
+            .map(|(&w, g)| g.factor_with(w))
             .collect();
-        let spec = self.functions.spec(&task);
-        let ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
+        let spec = self.functions.spec(&self.task);
+        let mut ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
+        ocp.set_weights(&factors, &[]).map_err(|e| e.to_string())?;
         let t = Transcription::new(ocp, self.transcription.clone()).map_err(|e| e.to_string())?;
         match warm {
             Some(w) => t.solve_from(w, &self.solver, None, 0.0),
@@ -186,25 +187,30 @@ impl SquatCase {
                 study.goals.iter().map(|g| g.name()).collect::<Vec<_>>().join(", ")
             ));
         }
-        let p = prepare_muscle(&study, &[])?;
+        let p = prepare(&study, &[])?;
+        let functions = p
+            .muscle()
+            .ok_or_else(|| {
+                format!(
+                    "{file}: the lower-level study {} must be muscle-driven ([muscles] section)",
+                    path.display()
+                )
+            })?
+            .clone();
         let mut ts = p.transcription.settings().clone();
         // The solves of a batch already run on every core: one solve keeps to its thread.
         ts.parallel = Parallelism::Never;
         let mut solver = p.settings.clone();
         solver.max_iterations = s.lower.max_iterations;
         solver.max_wall_seconds = s.lower.max_seconds;
-        let n = p.model.ndof();
+        let n = p.model().ndof();
         let predictor = Predictor {
-            functions: p.functions.clone(),
+            functions,
             task: p.task.clone(),
             transcription: ts,
             solver,
             guess: p.guess.clone(),
-            goals: study
-                .goals
-                .iter()
-                .map(|g| (g.name().to_string(), g.scale()))
-                .collect(),
+            goals: study.goals.iter().map(|g| g.name().to_string()).collect(),
             ndof: n,
         };
         let sol = predictor
@@ -217,7 +223,12 @@ impl SquatCase {
             )
         })?;
         let (q, u) = coordinates(tr, n);
-        let names: Vec<String> = p.model.dof_names().iter().map(|s| s.to_string()).collect();
+        let names: Vec<String> = p
+            .model()
+            .dof_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         let t = &s.truth;
         let r = Recording {
             noise: t.noise_deg.to_radians(),
@@ -238,7 +249,7 @@ impl SquatCase {
             s.loss.angles / total,
         )];
         if s.loss.activations > 0.0 {
-            let muscles: Vec<String> = p.model.muscles.iter().map(|m| m.name.clone()).collect();
+            let muscles: Vec<String> = p.model().muscles.iter().map(|m| m.name.clone()).collect();
             let a = activations(tr, n, muscles.len());
             // The EMG noise has its own random stream, apart from the angles'.
             let noise = Noise {
@@ -278,11 +289,7 @@ impl SquatCase {
 
     /// The goal names, in weight order.
     pub fn goal_names(&self) -> Vec<String> {
-        self.predictor
-            .goals
-            .iter()
-            .map(|(n, _)| n.clone())
-            .collect()
+        self.predictor.goals.clone()
     }
 
     /// The coordinate names, in angle order.
@@ -416,13 +423,13 @@ impl LowerLevel for SquatCase {
         match result {
             Ok(s) => LowerOutcome {
                 loss: s.trajectory().map(|tr| self.loss(tr)),
-                status: s.status.name().to_string(),
+                status: LowerStatus::Solved(s.status),
                 iterations: spent + s.iterations,
                 warm: s.converged().then(|| s.warm_start().clone()),
             },
             Err(e) => LowerOutcome {
                 loss: None,
-                status: e.replace(',', ";"),
+                status: LowerStatus::Failed(e.replace(',', ";")),
                 iterations: 0,
                 warm: None,
             },

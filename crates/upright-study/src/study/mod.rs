@@ -7,9 +7,7 @@
 //! sweep. Unknown keys are errors naming the key and its line; bad values are errors
 //! naming the key and what is accepted ([`Study::check`]).
 
-mod constraints;
 mod first_guess;
-mod goals;
 mod mesh;
 mod muscles;
 mod posture;
@@ -17,20 +15,20 @@ mod prosthesis;
 mod solver;
 mod sweep;
 mod task;
-mod value;
 
-pub use constraints::{Constraint, Ends};
 pub use first_guess::{FirstGuess, ViaPosture};
-pub use goals::{Goal, GOAL_TYPES};
-pub use mesh::{MeshSpec, Transcription};
+pub use mesh::MeshSpec;
 pub use muscles::{MuscleSpec, TendonChoice};
 pub use posture::{solve_posture, Phase, PostureSpec, Postures};
 pub use prosthesis::Prosthesis;
-pub use solver::{BackendName, HessianName, SolverSpec};
+pub use solver::SolverSpec;
 use std::collections::BTreeMap;
 pub use sweep::{Sweep, PARAMETERS};
 pub use task::{Duration, Task};
-pub use value::Quantity;
+pub use upright_problem::constraint::{AnyConstraint, Ends};
+pub use upright_problem::goal::{goal_types, AnyGoal};
+use upright_problem::FormulationKind;
+pub use upright_problem::Quantity;
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -65,6 +63,17 @@ pub struct Outputs {
     pub directory: Option<PathBuf>,
 }
 
+/// What [`Study::check_prediction`] found: the sections a prediction needs, checked.
+#[derive(Debug, Clone, Copy)]
+pub struct Checked<'a> {
+    /// The task.
+    pub task: &'a Task,
+    /// The mesh.
+    pub mesh: &'a MeshSpec,
+    /// The formulation.
+    pub kind: FormulationKind,
+}
+
 /// A study file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -87,10 +96,10 @@ pub struct Study {
     pub mesh: Option<MeshSpec>,
     /// Goals (needed for a prediction).
     #[serde(default)]
-    pub goals: Vec<Goal>,
+    pub goals: Vec<AnyGoal>,
     /// Constraints besides the end postures and zero end speeds.
     #[serde(default)]
-    pub constraints: Vec<Constraint>,
+    pub constraints: Vec<AnyConstraint>,
     /// A passive prosthetic joint's spring-damper.
     pub prosthesis: Option<Prosthesis>,
     /// Solver options.
@@ -131,9 +140,21 @@ impl Study {
         })
     }
 
-    /// The task and mesh of a prediction, after checking every value; the message names
-    /// the file and key.
-    pub fn check_prediction(&self) -> Result<(&Task, &MeshSpec), String> {
+    /// The formulation the study asks for: muscle-driven with a `[muscles]` section,
+    /// torque-driven without.
+    pub fn formulation_kind(&self) -> FormulationKind {
+        match &self.muscles {
+            None => FormulationKind::Torque,
+            Some(m) => FormulationKind::Muscle {
+                compliant: m.tendon == TendonChoice::Implicit,
+            },
+        }
+    }
+
+    /// The task, mesh and formulation of a prediction, after checking every value and
+    /// that the formulation takes every goal and constraint (nothing is read or simulated
+    /// yet); the message names the file and key.
+    pub fn check_prediction(&self) -> Result<Checked<'_>, String> {
         let file = self.source.display();
         let task = self.task.as_ref().ok_or_else(|| {
             format!("{file}: a prediction needs a [task] section (duration = <seconds>)")
@@ -152,7 +173,10 @@ impl Study {
             ));
         }
         if self.goals.is_empty() {
-            return Err(format!("{file}: a prediction needs at least one [[goals]] entry (type = one of {GOAL_TYPES})"));
+            return Err(format!(
+                "{file}: a prediction needs at least one [[goals]] entry (type = one of {})",
+                goal_types()
+            ));
         }
         for (i, g) in self.goals.iter().enumerate() {
             g.check(i).map_err(|e| format!("{file}: {e}"))?;
@@ -164,7 +188,21 @@ impl Study {
         self.first_guess
             .check()
             .map_err(|e| format!("{file}: {e}"))?;
-        Ok((task, mesh))
+        let ga = task.guess_activation;
+        if !(0.0..=1.0).contains(&ga) {
+            return Err(format!(
+                "{file}: `task.guess_activation` = {ga}: accepted a number in [0, 1]"
+            ));
+        }
+        let kind = self.formulation_kind();
+        if self.prosthesis.is_some() && kind != FormulationKind::Torque {
+            return Err(format!(
+                "{file}: [prosthesis] is not supported in a muscle-driven prediction yet"
+            ));
+        }
+        kind.check_fit(&self.goals, &self.constraints)
+            .map_err(|e| format!("{file}: {e}"))?;
+        Ok(Checked { task, mesh, kind })
     }
 
     /// The end postures, or a message saying the study has none.

@@ -1,0 +1,247 @@
+//! A torque-driven model as an optimal control problem in implicit form.
+//!
+//! States are every generalised coordinate `q` then every speed `u`; controls are the
+//! model's actuator controls then one acceleration `u̇` per coordinate (a derivative control,
+//! free at Hermite-Simpson midpoints). The dynamics are the kinematic identities `q' = u`,
+//! `u' = u̇`; the equations of motion are the path constraints
+//! `ID(q, u, u̇; controls) = 0` (inverse dynamics with gravity, passive and contact forces,
+//! whose actuator forces come from the controls), one per coordinate, to be enforced at
+//! midpoints too. Further path constraints bound the vertical (ground y) contact force of
+//! named spheres (the `contact-force` constraint). One integrand per goal; the effort
+//! controls are the actuators' controls.
+//!
+//! Two choices make the problem solvable from a rough first guess (see BENCHMARKS.md):
+//! - Friction uses the smooth minimum ([`FrictionModel::SmoothMin`], ε = 0.05) instead of
+//!   OpenSim's kinked `min(v/v_t, 1)`.
+//! - A sphere-force bound `F ∈ [a, b]` is imposed as `asinh(F/F₀) ∈ [asinh(a/F₀),
+//!   asinh(b/F₀)]` with `F₀` = [`FORCE_SCALE`]: the same set (asinh is increasing), but the
+//!   constraint keeps a usable gradient when a sphere has lifted off, where the force
+//!   itself is exponentially flat and a solver cannot bring the sphere back.
+
+use super::{
+    differentiate, kinematic_states, with_goals, Formulation, FormulationKind, Statics, Task,
+};
+use crate::constraint::Requests;
+use crate::error::ProblemError;
+use crate::goal::{bind_all, AnyGoal, BoundGoal, GoalContext, GoalPoint};
+use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use upright_model::force::FrictionModel;
+use upright_model::Model;
+use upright_ocp::{
+    Bounds, MidpointControls, OcpFunctions, OcpSpec, Point, Scalar, Scheme, SolverSettings,
+    Trajectory, TranscriptionSettings,
+};
+
+/// Force scale `F₀` (N) of the asinh transform of sphere-force bounds.
+pub const FORCE_SCALE: f64 = 1e-3;
+
+/// Width of the rounded corner of the friction law used in predictions.
+pub const FRICTION_EPSILON: f64 = 0.05;
+
+/// The problem's functions.
+#[derive(Debug, Clone)]
+pub struct TorqueDriven {
+    model: Model,
+    /// For each bounded sphere: its index in `model.contacts`.
+    bounded: Vec<usize>,
+    /// Bounds of each bounded sphere's vertical force (N).
+    force_bounds: Vec<Bounds>,
+    /// The goals, in integrand order.
+    goals: Vec<BoundGoal>,
+}
+
+impl TorqueDriven {
+    /// Binds `model` (its friction switched to the smooth minimum), with vertical-force
+    /// path constraints on the spheres `requests` bounds (N) and `goals` (control
+    /// efforts over the actuators, by name).
+    pub fn new(
+        mut model: Model,
+        requests: &Requests,
+        goals: &[AnyGoal],
+    ) -> Result<Self, ProblemError> {
+        model.set_friction_model(FrictionModel::SmoothMin {
+            epsilon: FRICTION_EPSILON,
+        });
+        let mut bounded = Vec::new();
+        let mut force_bounds = Vec::new();
+        for (name, b) in &requests.sphere_forces {
+            let Some(i) = model
+                .contacts
+                .iter()
+                .position(|c| model.spheres[c.sphere].name == *name)
+            else {
+                let known: Vec<&str> = model
+                    .contacts
+                    .iter()
+                    .map(|c| model.spheres[c.sphere].name.as_str())
+                    .collect();
+                return Err(ProblemError::UnknownSphere {
+                    model: model.name.clone(),
+                    name: name.clone(),
+                    known: known.join(", "),
+                });
+            };
+            bounded.push(i);
+            force_bounds.push(*b);
+        }
+        let controls: Vec<String> = model.actuators.iter().map(|a| a.name.clone()).collect();
+        let context = GoalContext {
+            model: &model,
+            controls: &controls,
+            control_kind: "actuator",
+        };
+        let goals = bind_all(goals, &context)?;
+        Ok(Self {
+            model,
+            bounded,
+            force_bounds,
+            goals,
+        })
+    }
+}
+
+impl Formulation for TorqueDriven {
+    fn kind(&self) -> FormulationKind {
+        FormulationKind::Torque
+    }
+
+    /// The model (with the friction law the problem uses).
+    fn model(&self) -> &Model {
+        &self.model
+    }
+
+    fn goals(&self) -> &[BoundGoal] {
+        &self.goals
+    }
+
+    /// Start and end at rest at the task's postures, coordinate path bounds from the
+    /// task, control bounds from the actuators, accelerations within
+    /// `±max_acceleration`, the residuals and sphere-force constraints (transformed, see
+    /// the module docs) and one weighted integral per goal.
+    fn spec(&self, task: &Task) -> OcpSpec {
+        let m = &self.model;
+        let names = m.dof_names();
+        let mut s = kinematic_states(m, task);
+        for a in &m.actuators {
+            s = s.control(&a.name, Bounds::new(a.control_range[0], a.control_range[1]));
+        }
+        for n in &names {
+            s = s.derivative_control(
+                &format!("{n}/accel"),
+                Bounds::symmetric(task.max_acceleration),
+            );
+        }
+        for n in &names {
+            s = s.path_constraint(&format!("{n}/residual"), Bounds::fixed(0.0));
+        }
+        for (k, &i) in self.bounded.iter().enumerate() {
+            let sphere = &m.spheres[m.contacts[i].sphere].name;
+            let b = self.force_bounds[k];
+            s = s.path_constraint(
+                &format!("{sphere}/vertical_force (asinh of F/{FORCE_SCALE} N)"),
+                Bounds::new(
+                    (b.lower / FORCE_SCALE).asinh(),
+                    (b.upper / FORCE_SCALE).asinh(),
+                ),
+            );
+        }
+        with_goals(s, &self.goals)
+    }
+
+    /// Free midpoint controls, residuals enforced at midpoints too, dense point blocks.
+    fn transcription_settings(&self, scheme: Scheme, intervals: usize) -> TranscriptionSettings {
+        let mut ts = TranscriptionSettings::new(scheme, intervals);
+        ts.midpoint_controls = MidpointControls::Free;
+        ts.path_constraints_at_midpoints = true;
+        ts
+    }
+
+    fn statics(
+        &self,
+        _q_start: &[f64],
+        _q_end: &[f64],
+        _at: (bool, bool),
+        _settings: &SolverSettings,
+    ) -> Result<Statics, String> {
+        Ok(Statics::default())
+    }
+
+    /// Speeds and accelerations by central differences, actuator controls from inverse
+    /// dynamics (the generalised force each actuated coordinate needs, within the control
+    /// range); the unactuated coordinates' residuals are left for the solver.
+    fn guess(&self, _task: &Task, times: &[f64], q: &[Vec<f64>]) -> Trajectory {
+        let m = &self.model;
+        let k = times.len();
+        let (u, udot) = differentiate(times, q);
+        let mut states = Vec::with_capacity(k);
+        let mut controls = Vec::with_capacity(k);
+        for i in 0..k {
+            let id = inverse_dynamics(m, &q[i], &u[i], &udot[i], None, ForceSet::default());
+            let mut c: Vec<f64> = m
+                .actuators
+                .iter()
+                .map(|a| {
+                    let dof = m.dofs().iter().position(|&c| c == a.coordinate);
+                    let need = dof.map_or(0.0, |d| id.generalized_forces[d]);
+                    (need / a.optimal_force).clamp(a.control_range[0], a.control_range[1])
+                })
+                .collect();
+            c.extend_from_slice(&udot[i]);
+            let mut x = q[i].clone();
+            x.extend_from_slice(&u[i]);
+            states.push(x);
+            controls.push(c);
+        }
+        Trajectory {
+            times: times.to_vec(),
+            states,
+            controls,
+            parameters: Vec::new(),
+        }
+    }
+
+    fn describe(&self) -> String {
+        "torque-driven".to_string()
+    }
+}
+
+impl OcpFunctions for TorqueDriven {
+    fn dynamics<S: Scalar>(&self, p: &Point<'_, S>, xdot: &mut [S]) {
+        let n = self.model.ndof();
+        let na = self.model.actuators.len();
+        xdot[..n].copy_from_slice(&p.x[n..2 * n]);
+        xdot[n..2 * n].copy_from_slice(&p.u[na..na + n]);
+    }
+
+    fn path_constraints<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
+        let n = self.model.ndof();
+        let na = self.model.actuators.len();
+        let id = inverse_dynamics(
+            &self.model,
+            &p.x[..n],
+            &p.x[n..2 * n],
+            &p.u[na..na + n],
+            Some(&p.u[..na]),
+            ForceSet::default(),
+        );
+        out[..n].copy_from_slice(&id.generalized_forces);
+        for (k, &i) in self.bounded.iter().enumerate() {
+            out[n + k] = (id.contact.pairs[i].total().y * (1.0 / FORCE_SCALE)).asinh();
+        }
+    }
+
+    fn integrands<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
+        let n = self.model.ndof();
+        let na = self.model.actuators.len();
+        let point = GoalPoint {
+            model: &self.model,
+            q: &p.x[..n],
+            accelerations: &p.u[na..na + n],
+            effort_controls: &p.u[..na],
+            muscles: None,
+        };
+        for (o, g) in out.iter_mut().zip(&self.goals) {
+            *o = g.integrand(&point);
+        }
+    }
+}
