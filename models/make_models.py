@@ -60,6 +60,27 @@ ACTUATOR_LIMIT = 300.0  # N*m, |control| bound with optimal_force 1
 SPRING_K = 400.0  # N*m/rad
 SPRING_B = 0.5  # N*m*s/rad
 
+# Joint ranges of motion (deg), the hard limits of data/normative/README.md ("Recommended
+# plausibility ranges"), each cited in models/README.md ("Ranges of motion"). The coordinates
+# not listed keep 2D_gait's ranges (pelvis translations; the prosthetic ankle, whose range
+# is the prosthesis's, not a joint's).
+RANGES_DEG = {
+    "lumbar": (-72.0, 29.0),  # Troke et al. 2001/2005, youngest adults' mean flexion/extension
+    "pelvis_tilt": (-45.0, 30.0),  # seated +20.8 deg + a few deg posterior; anterior <= trunk lean (ours)
+    "hip_flexion": (-15.0, 125.0),  # Merck Manual: flexion 0-125, extension 0-15 deg
+    "knee_angle": (-130.0, 10.0),  # Merck Manual flexion 130; hypermobility above 10 (Beighton)
+    "ankle_angle": (-50.0, 30.0),  # Merck plantarflexion 50; Jung dorsiflexion sample max 31 deg
+}
+# Passive joint moments of ligaments and other non-muscle tissue (N*m, q in rad):
+# tau = k1 exp(k2 (q - th2)) + k3 exp(k4 (q - th1)), Anderson's (1999) table G.2 as used by
+# Falisse et al. (2019, J R Soc Interface 16:20190402). (k1, k2, k3, k4), (th1, th2).
+PASSIVE = {
+    "hip_flexion": ((-2.44, 5.05, 1.51, -21.88), (-0.6981, 1.81)),
+    "knee_angle": ((-6.09, 33.94, 11.03, -11.33), (-2.4, 0.13)),
+    "ankle_angle": ((-2.03, 38.11, 0.18, -12.12), (-0.74, 0.52)),
+    "lumbar": ((-0.35, 30.72, 0.25, -20.36), (-0.5235987755982988, 0.17)),
+}
+
 # Transtibial amputation (see README.md for the reasoning and sources).
 RESIDUAL_LENGTH = 0.16  # m below the knee centre
 RESIDUAL_MASS_FRACTION = 0.5
@@ -126,7 +147,17 @@ def frame_xml(name, parent, translation, orientation=(0, 0, 0)):
     )
 
 
-def joint_xml(j, defaults):
+def coordinate_range(name, source_range, amputated):
+    """The cited range (rad) of a coordinate, or the source's when none is cited."""
+    if amputated and name == f"ankle_angle_{amputated}":
+        return source_range
+    key = name[:-2] if name[-2:] in ("_l", "_r") else name
+    if key not in RANGES_DEG:
+        return source_range
+    return [math.radians(v) for v in RANGES_DEG[key]]
+
+
+def joint_xml(j, defaults, amputated=None):
     pname = j["parent"]["parent"] + "_offset"
     cname = j["child"]["parent"] + "_offset"
     out = f'\t\t\t\t<{j["kind"]} name="{j["name"]}">\n'
@@ -137,7 +168,7 @@ def joint_xml(j, defaults):
         for c in j["coords"]:
             out += f'\t\t\t\t\t\t<Coordinate name="{c["name"]}">\n'
             out += f"\t\t\t\t\t\t\t<default_value>{defaults.get(c['name'], 0.0)!r}</default_value>\n"
-            out += f"\t\t\t\t\t\t\t<range>{fmt(*c['range'])}</range>\n"
+            out += f"\t\t\t\t\t\t\t<range>{fmt(*coordinate_range(c['name'], c['range'], amputated))}</range>\n"
             out += "\t\t\t\t\t\t\t<clamped>false</clamped>\n\t\t\t\t\t\t\t<locked>false</locked>\n"
             out += "\t\t\t\t\t\t</Coordinate>\n"
         out += "\t\t\t\t\t</coordinates>\n"
@@ -199,6 +230,18 @@ def spring_xml(coord):
         f"\t\t\t\t\t<rest_length>0</rest_length>\n"
         f"\t\t\t\t\t<viscosity>{SPRING_B!r}</viscosity>\n"
         f"\t\t\t\t</SpringGeneralizedForce>\n"
+    )
+
+
+def passive_xml(coord):
+    key = coord[:-2] if coord[-2:] in ("_l", "_r") else coord
+    (k1, k2, k3, k4), (th1, th2) = PASSIVE[key]
+    expression = f"{k1!r}*exp({k2!r}*(q-{th2!r})) + {k3!r}*exp({k4!r}*(q-({th1!r})))"
+    return (
+        f'\t\t\t\t<ExpressionBasedCoordinateForce name="passive_{coord}">\n'
+        f"\t\t\t\t\t<coordinate>{coord}</coordinate>\n"
+        f"\t\t\t\t\t<expression>{expression}</expression>\n"
+        f"\t\t\t\t</ExpressionBasedCoordinateForce>\n"
     )
 
 
@@ -306,7 +349,7 @@ def build(name, amputated, seat_height, defaults):
     text += "\t\t\t</objects>\n\t\t\t<groups />\n\t\t</BodySet>\n"
     text += '\t\t<JointSet name="jointset">\n\t\t\t<objects>\n'
     for j in joints:
-        text += joint_xml(j, defaults)
+        text += joint_xml(j, defaults, amputated)
     text += "\t\t\t</objects>\n\t\t\t<groups />\n\t\t</JointSet>\n"
     # Forces.
     text += '\t\t<ForceSet name="forceset">\n\t\t\t<objects>\n'
@@ -317,6 +360,10 @@ def build(name, amputated, seat_height, defaults):
         text += actuator_xml(c)
     if amputated:
         text += spring_xml(f"ankle_angle_{amputated}")
+    for c in driven:
+        if amputated and c == f"ankle_angle_{amputated}":
+            continue
+        text += passive_xml(c)
     spheres = []
     for side in ("l", "r"):
         if amputated is None:

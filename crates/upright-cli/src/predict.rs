@@ -28,6 +28,15 @@ pub struct PredictArgs {
     /// Mesh intervals, overriding the study's.
     #[arg(long)]
     pub intervals: Option<usize>,
+    /// Start from this trajectory instead of the study's first guess: upright's own
+    /// `solution.sto` or a MocoTrajectory of the same model (as Moco's `setGuessFile`);
+    /// interpolated onto the mesh in normalised time. Overrides `first_guess.file`.
+    #[arg(long)]
+    pub guess: Option<PathBuf>,
+    /// Threads for the starts of a multi-start search (`[search] starts`); the result
+    /// does not depend on it (default: the machine's cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
@@ -145,7 +154,11 @@ fn muscle_settings_line(m: &upright_study::output::MuscleSettings) -> String {
 
 /// Runs `upright predict`.
 pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
-    let study = read_study(&args.study, args.intervals)?;
+    let mut study = read_study(&args.study, args.intervals)?;
+    if let Some(g) = &args.guess {
+        let cwd = std::env::current_dir().map_err(|e| format!("--guess: {e}"))?;
+        study.first_guess.file = Some(cwd.join(g));
+    }
     let out = args
         .out
         .clone()
@@ -173,8 +186,54 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         prepared.settings.max_wall_seconds,
         args.quiet,
     );
-    let solution = prepared.solve(None, Some(&mut progress))?;
-    let summary = write_results(&out, &prepared, &solution)?;
+    let (solution, search) = if prepared.study.search.starts > 1 {
+        let starts = prepared.study.search.starts;
+        let jobs = args
+            .jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        if !args.quiet {
+            eprintln!("searching from {starts} starts on {jobs} threads");
+        }
+        let quiet = args.quiet;
+        let done = move |r: &upright_study::output::StartRecord, count: usize, elapsed: f64| {
+            if !quiet {
+                let left = elapsed / count as f64 * (starts - count) as f64;
+                eprintln!(
+                    "start {} ({}): {} after {} iterations, objective {:.6}, {:.1} s; {count}/{starts} done, about {left:.0} s left",
+                    r.index, r.strategy, r.status, r.iterations, r.objective, r.seconds
+                );
+            }
+        };
+        let (s, summary) = upright_study::search::search(&prepared, jobs, &done)?;
+        (s, Some(summary))
+    } else {
+        (prepared.solve(None, Some(&mut progress))?, None)
+    };
+    let mut summary = write_results(&out, &prepared, &solution)?;
+    if let Some(search) = search {
+        println!(
+            "search: {} starts, {} distinct optima; kept start {} ({})",
+            search.starts.len(),
+            search.optima,
+            search.best,
+            prepared.study.search.strategy(search.best)
+        );
+        for r in &search.starts {
+            println!(
+                "  start {:>2} {:<14} {:<22} {:>4} its  objective {:.6}  optimum {}",
+                r.index,
+                r.strategy,
+                r.status.to_string(),
+                r.iterations,
+                r.objective,
+                r.optimum.map_or("-".to_string(), |o| o.to_string())
+            );
+        }
+        summary.search = Some(search);
+        summary
+            .write(&out.join("summary.json"))
+            .map_err(|e| e.to_string())?;
+    }
     println!(
         "{}: {} after {} iterations in {:.2} s (solve {:.2} s), objective {:.6}",
         args.study.display(),
@@ -205,7 +264,26 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
             println!("{l}");
         }
     }
+    if let Some(p) = &summary.plausibility {
+        for l in plausibility_lines(p) {
+            println!("{l}");
+        }
+    }
     Ok(finish(&solution, &out))
+}
+
+/// The plausibility block in a few lines: how many checks are inside their bands, then
+/// one warning per line with its number, band and source.
+pub fn plausibility_lines(p: &upright_study::output::Plausibility) -> Vec<String> {
+    let outside = p.warnings.len();
+    let mut lines = vec![format!(
+        "plausibility: {} of {} checks inside their published bands{}",
+        p.checks.len() - outside,
+        p.checks.len(),
+        if outside == 0 { "" } else { "; WARNINGS:" }
+    )];
+    lines.extend(p.warnings.iter().map(|w| format!("  {w}")));
+    lines
 }
 
 /// The end of a prediction's human summary: the worst constraints of a solve that did

@@ -109,6 +109,19 @@ impl Solution {
         &self.trajectory
     }
 
+    /// Replaces the trajectory by `traj`, the same grid in other variables (e.g. the
+    /// problem's internal states turned into the ones its files write): the states kept
+    /// must be the first `traj`'s width of the old ones, whose derivatives are kept for
+    /// interpolation. The warm start keeps the problem's own variables.
+    pub fn replace_trajectory(&mut self, traj: Trajectory) {
+        assert_eq!(traj.times.len(), self.trajectory.times.len(), "same grid");
+        let width = traj.states.first().map_or(0, Vec::len);
+        for d in &mut self.state_derivatives {
+            d.truncate(width);
+        }
+        self.trajectory = traj;
+    }
+
     /// The NLP point and multipliers, to warm-start another solve of the same transcription.
     pub fn warm_start(&self) -> &NlpStart {
         &self.nlp

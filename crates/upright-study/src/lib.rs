@@ -4,7 +4,7 @@
 //! Owns the study-file format ([`study`], checked completely before anything is
 //! simulated), the one prediction pipeline ([`prepare`]: parameters, model changes, end
 //! postures, the formulation chosen once, transcription, first guess), the result folder
-//! ([`results`], [`output`]), sweeps ([`sweep_run`], [`sweep_table`]), the static posture
+//! ([`results`], [`output`]), the multi-start search ([`search`]), sweeps ([`sweep_run`], [`sweep_table`]), the static posture
 //! command ([`static_results`]), the squat-to-stand IOC case ([`ioc_squat`]), and for now
 //! the processing of measured data and validation ([`process`], [`analysis`]) and the
 //! HTML report ([`report`]).
@@ -21,6 +21,7 @@ pub mod prepare;
 pub mod process;
 pub mod report;
 pub mod results;
+pub mod search;
 pub mod static_results;
 pub mod study;
 pub mod sweep_run;

@@ -7,9 +7,10 @@
 //! states and forces); the summary and its run information are made here, once.
 
 use crate::output::muscle_files::{sto_table, timeseries_csv};
+use crate::output::plausibility;
 use crate::output::{
-    motion_figures, ContactGroups, MocoLayout, MocoTable, MotionFigures, MuscleSettings, RunInfo,
-    Summary, TimeSeries,
+    motion_figures, ContactGroups, MocoLayout, MocoTable, MotionFigures, MuscleSettings,
+    Plausibility, RunInfo, Summary, TimeSeries,
 };
 use crate::prepare::Prepared;
 use std::collections::BTreeMap;
@@ -26,6 +27,7 @@ struct ResultFiles {
     /// The sides the figures are per (label, coordinate suffix).
     sides: Vec<(String, String)>,
     muscles: Option<MuscleSettings>,
+    plausibility: Option<Plausibility>,
 }
 
 /// The files of `traj` as `prepared`'s formulation lays them out; `metadata` goes into
@@ -46,6 +48,22 @@ fn result_files(
             let groups = ContactGroups::new(model, &sides).map_err(text)?;
             let series = TimeSeries::compute(model, traj, &groups).map_err(text)?;
             let figures = motion_figures(&series, &sides).map_err(text)?;
+            let prosthesis = prepared.study.prosthesis.as_ref().and_then(|p| {
+                let spring = match &p.force {
+                    Some(n) => model.springs.iter().find(|s| &s.name == n),
+                    None => model.springs.first(),
+                }?;
+                Some(model.coordinates[spring.coordinate].name.clone())
+            });
+            let plausibility = plausibility::assess(
+                &series,
+                &plausibility::Context {
+                    bounds: &prepared.task.coordinate_bounds,
+                    prosthesis: prosthesis.as_deref(),
+                    seat_off_time: figures.seat_off_time,
+                    mass: model.total_mass(),
+                },
+            );
             Ok(ResultFiles {
                 sto,
                 timeseries: series.to_csv(),
@@ -55,6 +73,7 @@ fn result_files(
                     .map(|s| (s.label.clone(), s.suffix.clone()))
                     .collect(),
                 muscles: None,
+                plausibility: Some(plausibility),
             })
         }
         AnyFormulation::Muscle(f) => {
@@ -72,6 +91,7 @@ fn result_files(
                     m.muscles.iter().map(|mu| mu.name.as_str()),
                     f.muscles(),
                 )),
+                plausibility: None,
             })
         }
     }
@@ -101,6 +121,7 @@ pub fn write_results(
     summary.parameters = prepared.parameters.iter().cloned().collect();
     summary.run = Some(run_info(prepared, solution, files.sides));
     summary.muscles = files.muscles;
+    summary.plausibility = files.plausibility;
     summary
         .write(&dir.join("summary.json"))
         .map_err(|e| e.to_string())?;

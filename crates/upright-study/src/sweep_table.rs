@@ -232,6 +232,8 @@ mod tests {
                 worst_violations: vec![],
                 run: None,
                 muscles: None,
+                plausibility: None,
+                search: None,
             },
         }
     }

@@ -13,6 +13,7 @@
 pub mod activation_rest;
 pub mod contact_force;
 pub mod coordinate_bounds;
+pub mod planted_spheres;
 pub mod static_tendon_forces;
 
 use crate::formulation::Capability;
@@ -25,6 +26,9 @@ use upright_ocp::Bounds;
 pub struct Requests {
     /// Bounds of the vertical (ground y) force of each named sphere (N).
     pub sphere_forces: Vec<(String, Bounds)>,
+    /// Spheres whose horizontal (ground x) position stays within a tolerance (m) of the
+    /// start posture's.
+    pub planted_spheres: Vec<(String, f64)>,
     /// Path bounds of every generalised coordinate (model order; the model's ranges
     /// unless a constraint overrides them).
     pub coordinate_bounds: Vec<Bounds>,
@@ -39,6 +43,7 @@ impl Requests {
     pub fn new(model: &Model) -> Self {
         Self {
             sphere_forces: Vec::new(),
+            planted_spheres: Vec::new(),
             coordinate_bounds: model
                 .dofs()
                 .iter()
@@ -150,4 +155,5 @@ registry! {
     CoordinateBounds(coordinate_bounds::CoordinateBounds),
     StaticTendonForces(static_tendon_forces::StaticTendonForces),
     ActivationRest(activation_rest::ActivationRest),
+    PlantedSpheres(planted_spheres::PlantedSpheres),
 }

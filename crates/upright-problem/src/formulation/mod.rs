@@ -33,6 +33,11 @@ pub enum Capability {
     CompliantTendons,
     /// Contact-force path constraints (torque-driven, for now).
     ContactForces,
+    /// The actuators' torques as states, their rates of change as controls
+    /// (torque-driven).
+    ControlRates,
+    /// Positions of contact spheres as path constraints (torque-driven, for now).
+    SpherePositions,
 }
 
 /// Which formulation a prediction uses, known from its description alone.
@@ -51,11 +56,17 @@ impl FormulationKind {
     /// Whether the formulation offers `c`.
     pub fn offers(self, c: Capability) -> bool {
         match (self, c) {
-            (FormulationKind::Torque, Capability::ContactForces) => true,
+            (
+                FormulationKind::Torque,
+                Capability::ContactForces | Capability::ControlRates | Capability::SpherePositions,
+            ) => true,
             (FormulationKind::Torque, _) => false,
             (FormulationKind::Muscle { .. }, Capability::Muscles) => true,
             (FormulationKind::Muscle { compliant }, Capability::CompliantTendons) => compliant,
-            (FormulationKind::Muscle { .. }, Capability::ContactForces) => false,
+            (
+                FormulationKind::Muscle { .. },
+                Capability::ContactForces | Capability::ControlRates | Capability::SpherePositions,
+            ) => false,
         }
     }
 
@@ -78,7 +89,7 @@ impl FormulationKind {
             Capability::CompliantTendons => format!(
                 "{what} needs muscles with implicit compliant tendons (muscles.tendon = \"implicit\"); every muscle here has a rigid tendon"
             ),
-            Capability::ContactForces => format!(
+            Capability::ContactForces | Capability::ControlRates | Capability::SpherePositions => format!(
                 "{what} is not supported in a {} prediction yet; accepted: {accepted}",
                 self.name()
             ),
@@ -181,6 +192,16 @@ pub trait Formulation: OcpFunctions + Clone + std::fmt::Debug + Send + Sync {
     ) -> Result<Statics, String>;
     /// A first guess through coordinates `q[i]` at `times[i]`.
     fn guess(&self, task: &Task, times: &[f64], q: &[Vec<f64>]) -> Trajectory;
+    /// A trajectory of this problem as results and files give it (e.g. torques as
+    /// controls where the problem made them states); by default the same.
+    fn written(&self, traj: &Trajectory) -> Trajectory {
+        traj.clone()
+    }
+    /// The inverse of [`Formulation::written`]: a trajectory as files give it, in this
+    /// problem's variables (what is missing computed from what is there).
+    fn from_written(&self, traj: &Trajectory) -> Trajectory {
+        traj.clone()
+    }
     /// A short description for progress lines, e.g. `muscle-driven, 9 muscles (9 with
     /// compliant tendons)`.
     fn describe(&self) -> String;
@@ -269,6 +290,14 @@ impl Formulation for AnyFormulation {
 
     fn guess(&self, task: &Task, times: &[f64], q: &[Vec<f64>]) -> Trajectory {
         dispatch!(self, f => f.guess(task, times, q))
+    }
+
+    fn written(&self, traj: &Trajectory) -> Trajectory {
+        dispatch!(self, f => f.written(traj))
+    }
+
+    fn from_written(&self, traj: &Trajectory) -> Trajectory {
+        dispatch!(self, f => f.from_written(traj))
     }
 
     fn describe(&self) -> String {

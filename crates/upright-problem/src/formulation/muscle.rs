@@ -386,6 +386,7 @@ impl OcpFunctions for MuscleDriven {
             accelerations: &p.u[nm + na..nm + na + n],
             effort_controls: &p.u[..nm + na],
             muscles: Some(&values),
+            control_rates: None,
         };
         for (o, g) in out.iter_mut().zip(&self.goals) {
             *o = g.integrand(&point);

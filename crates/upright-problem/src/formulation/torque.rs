@@ -7,8 +7,14 @@
 //! `ID(q, u, u̇; controls) = 0` (inverse dynamics with gravity, passive and contact forces,
 //! whose actuator forces come from the controls), one per coordinate, to be enforced at
 //! midpoints too. Further path constraints bound the vertical (ground y) contact force of
-//! named spheres (the `contact-force` constraint). One integrand per goal; the effort
-//! controls are the actuators' controls.
+//! named spheres (the `contact-force` constraint) and the horizontal position of planted
+//! spheres (the `planted-spheres` constraint). One integrand per goal; the effort
+//! controls are the actuators' torques.
+//!
+//! With a `torque-rate` goal the actuators' torques become states (after the speeds) and
+//! their rates of change the first controls (derivative controls, free at midpoints);
+//! [`Formulation::written`] turns such a trajectory back into the usual one (torques as
+//! controls) and [`Formulation::from_written`] the other way.
 //!
 //! Two choices make the problem solvable from a rough first guess (see BENCHMARKS.md):
 //! - Friction uses the smooth minimum ([`FrictionModel::SmoothMin`], ε = 0.05) instead of
@@ -24,7 +30,8 @@ use super::{
 use crate::constraint::Requests;
 use crate::error::ProblemError;
 use crate::goal::{bind_all, AnyGoal, BoundGoal, GoalContext, GoalPoint};
-use upright_model::dynamics::{inverse_dynamics, ForceSet};
+use crate::guess::central_differences;
+use upright_model::dynamics::{inverse_dynamics, kinematics, ForceSet};
 use upright_model::force::FrictionModel;
 use upright_model::Model;
 use upright_ocp::{
@@ -48,6 +55,12 @@ pub struct TorqueDriven {
     force_bounds: Vec<Bounds>,
     /// The goals, in integrand order.
     goals: Vec<BoundGoal>,
+    /// Planted spheres: index in `model.spheres` and the tolerance (m) on its centre's
+    /// horizontal displacement from the start posture.
+    planted: Vec<(usize, f64)>,
+    /// The bound on the torque rates (N·m/s) when the torques are states (a
+    /// `torque-rate` goal), else `None`.
+    torque_rates: Option<f64>,
 }
 
 impl TorqueDriven {
@@ -84,6 +97,22 @@ impl TorqueDriven {
             bounded.push(i);
             force_bounds.push(*b);
         }
+        let mut planted = Vec::new();
+        for (name, tolerance) in &requests.planted_spheres {
+            let Some(i) = model.spheres.iter().position(|s| s.name == *name) else {
+                let known: Vec<&str> = model.spheres.iter().map(|s| s.name.as_str()).collect();
+                return Err(ProblemError::UnknownSphere {
+                    model: model.name.clone(),
+                    name: name.clone(),
+                    known: known.join(", "),
+                });
+            };
+            planted.push((i, *tolerance));
+        }
+        let torque_rates = goals.iter().find_map(|g| match g {
+            AnyGoal::TorqueRate(r) => Some(r.max_rate),
+            _ => None,
+        });
         let controls: Vec<String> = model.actuators.iter().map(|a| a.name.clone()).collect();
         let context = GoalContext {
             model: &model,
@@ -96,7 +125,32 @@ impl TorqueDriven {
             bounded,
             force_bounds,
             goals,
+            planted,
+            torque_rates,
         })
+    }
+
+    /// The ground x position of every planted sphere's centre in posture `q`.
+    fn planted_positions(&self, q: &[f64]) -> Vec<f64> {
+        let zeros = vec![0.0; q.len()];
+        let kin = kinematics(&self.model, q, &zeros, &zeros);
+        self.planted
+            .iter()
+            .map(|&(i, _)| {
+                let s = &self.model.spheres[i];
+                kin.bodies[s.body].point_position(s.center).x
+            })
+            .collect()
+    }
+
+    /// The rate of every actuator's torque by central differences of `torques` at `times`,
+    /// within the rate bound.
+    fn rates(&self, times: &[f64], torques: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let bound = self.torque_rates.unwrap_or(f64::INFINITY);
+        central_differences(times, torques)
+            .into_iter()
+            .map(|r| r.into_iter().map(|v| v.clamp(-bound, bound)).collect())
+            .collect()
     }
 }
 
@@ -122,8 +176,23 @@ impl Formulation for TorqueDriven {
         let m = &self.model;
         let names = m.dof_names();
         let mut s = kinematic_states(m, task);
-        for a in &m.actuators {
-            s = s.control(&a.name, Bounds::new(a.control_range[0], a.control_range[1]));
+        match self.torque_rates {
+            None => {
+                for a in &m.actuators {
+                    s = s.control(&a.name, Bounds::new(a.control_range[0], a.control_range[1]));
+                }
+            }
+            Some(bound) => {
+                for a in &m.actuators {
+                    s = s.state(
+                        &format!("{}/torque", a.name),
+                        Bounds::new(a.control_range[0], a.control_range[1]),
+                    );
+                }
+                for a in &m.actuators {
+                    s = s.derivative_control(&format!("{}/rate", a.name), Bounds::symmetric(bound));
+                }
+            }
         }
         for n in &names {
             s = s.derivative_control(
@@ -143,6 +212,13 @@ impl Formulation for TorqueDriven {
                     (b.lower / FORCE_SCALE).asinh(),
                     (b.upper / FORCE_SCALE).asinh(),
                 ),
+            );
+        }
+        let x0 = self.planted_positions(&task.q_start);
+        for (&(i, tolerance), x) in self.planted.iter().zip(x0) {
+            s = s.path_constraint(
+                &format!("{}/horizontal_position", m.spheres[i].name),
+                Bounds::new(x - tolerance, x + tolerance),
             );
         }
         with_goals(s, &self.goals)
@@ -192,16 +268,66 @@ impl Formulation for TorqueDriven {
             states.push(x);
             controls.push(c);
         }
-        Trajectory {
+        self.from_written(&Trajectory {
             times: times.to_vec(),
             states,
             controls,
             parameters: Vec::new(),
+        })
+    }
+
+    /// Torques moved from the states back to the controls, rates dropped.
+    fn written(&self, traj: &Trajectory) -> Trajectory {
+        if self.torque_rates.is_none() {
+            return traj.clone();
         }
+        let n = self.model.ndof();
+        let na = self.model.actuators.len();
+        let mut out = traj.clone();
+        for (x, c) in out.states.iter_mut().zip(out.controls.iter_mut()) {
+            c[..na].copy_from_slice(&x[2 * n..2 * n + na]);
+            x.truncate(2 * n);
+        }
+        out
+    }
+
+    /// Torques appended to the states, rates by central differences in their place.
+    fn from_written(&self, traj: &Trajectory) -> Trajectory {
+        if self.torque_rates.is_none() {
+            return traj.clone();
+        }
+        let n = self.model.ndof();
+        let na = self.model.actuators.len();
+        let torques: Vec<Vec<f64>> = traj.controls.iter().map(|c| c[..na].to_vec()).collect();
+        let rates = self.rates(&traj.times, &torques);
+        let mut out = traj.clone();
+        for ((x, c), (t, r)) in out
+            .states
+            .iter_mut()
+            .zip(out.controls.iter_mut())
+            .zip(torques.iter().zip(&rates))
+        {
+            x.truncate(2 * n);
+            x.extend_from_slice(t);
+            c[..na].copy_from_slice(r);
+        }
+        out
     }
 
     fn describe(&self) -> String {
         "torque-driven".to_string()
+    }
+}
+
+impl TorqueDriven {
+    /// The actuators' torques (controls, or states with a `torque-rate` goal) at `p`.
+    fn torques<'a, S: Scalar>(&self, p: &'a Point<'_, S>) -> &'a [S] {
+        let n = self.model.ndof();
+        let na = self.model.actuators.len();
+        match self.torque_rates {
+            None => &p.u[..na],
+            Some(_) => &p.x[2 * n..2 * n + na],
+        }
     }
 }
 
@@ -211,6 +337,9 @@ impl OcpFunctions for TorqueDriven {
         let na = self.model.actuators.len();
         xdot[..n].copy_from_slice(&p.x[n..2 * n]);
         xdot[n..2 * n].copy_from_slice(&p.u[na..na + n]);
+        if self.torque_rates.is_some() {
+            xdot[2 * n..2 * n + na].copy_from_slice(&p.u[..na]);
+        }
     }
 
     fn path_constraints<S: Scalar>(&self, p: &Point<'_, S>, out: &mut [S]) {
@@ -221,12 +350,19 @@ impl OcpFunctions for TorqueDriven {
             &p.x[..n],
             &p.x[n..2 * n],
             &p.u[na..na + n],
-            Some(&p.u[..na]),
+            Some(self.torques(p)),
             ForceSet::default(),
         );
         out[..n].copy_from_slice(&id.generalized_forces);
         for (k, &i) in self.bounded.iter().enumerate() {
             out[n + k] = (id.contact.pairs[i].total().y * (1.0 / FORCE_SCALE)).asinh();
+        }
+        let base = n + self.bounded.len();
+        for (k, &(i, _)) in self.planted.iter().enumerate() {
+            let sphere = &self.model.spheres[i];
+            out[base + k] = id.kinematics.bodies[sphere.body]
+                .point_position(sphere.center)
+                .x;
         }
     }
 
@@ -237,8 +373,9 @@ impl OcpFunctions for TorqueDriven {
             model: &self.model,
             q: &p.x[..n],
             accelerations: &p.u[na..na + n],
-            effort_controls: &p.u[..na],
+            effort_controls: self.torques(p),
             muscles: None,
+            control_rates: self.torque_rates.map(|_| &p.u[..na]),
         };
         for (o, g) in out.iter_mut().zip(&self.goals) {
             *o = g.integrand(&point);

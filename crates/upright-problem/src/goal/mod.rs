@@ -17,6 +17,7 @@ pub mod squared_accelerations;
 pub mod squared_activations;
 pub mod squared_tendon_force_derivatives;
 pub mod squared_tendon_forces;
+pub mod torque_rate;
 
 use crate::formulation::Capability;
 use serde::Deserialize;
@@ -36,6 +37,9 @@ pub struct GoalPoint<'a, S> {
     pub effort_controls: &'a [S],
     /// Muscle states and forces (muscle-driven problems only).
     pub muscles: Option<&'a dyn MuscleValues<S>>,
+    /// Rates of change of the coordinate actuators' torques, when the formulation makes
+    /// the torques states (a goal that requires [`Capability::ControlRates`]).
+    pub control_rates: Option<&'a [S]>,
 }
 
 /// The muscle quantities a goal can read at one point.
@@ -265,6 +269,7 @@ registry! {
     SquaredTendonForces(squared_tendon_forces::SquaredTendonForces),
     ComBaseOfSupport(com_base_of_support::ComBaseOfSupport),
     SquaredTendonForceDerivatives(squared_tendon_force_derivatives::SquaredTendonForceDerivatives),
+    TorqueRate(torque_rate::TorqueRate),
 }
 
 #[cfg(test)]

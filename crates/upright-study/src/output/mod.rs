@@ -7,6 +7,8 @@
 //! - [`series`]: coordinates, joint moments ([`moments`]), reaction forces and the
 //!   centre of mass per time.
 //! - [`side`]: sides of the body and their feet; [`peaks`]: peaks and seat-off.
+//! - [`plausibility`]: the motion against published bands (joint ranges, forces, lean);
+//!   [`search_record`]: the starts of a multi-start search.
 //! - [`muscle_files`]: the muscle-driven trajectory's `.sto` table and time series.
 //! - [`summary`]: the contents of `summary.json`; [`muscle_settings`]: its muscle
 //!   settings (activation dynamics and tendon per muscle).
@@ -19,6 +21,8 @@ pub mod muscle_settings;
 mod nullable;
 mod number;
 pub mod peaks;
+pub mod plausibility;
+pub mod search_record;
 pub mod series;
 pub mod shape;
 pub mod side;
@@ -30,6 +34,8 @@ pub use layout::{read_sto, write_sto, MocoLayout};
 pub use moments::joint_moments;
 pub use muscle_settings::{MuscleSetting, MuscleSettings};
 pub use peaks::{motion_figures, seat_off_time, side_peaks, MotionFigures, SidePeaks};
+pub use plausibility::Plausibility;
+pub use search_record::{SearchSummary, StartRecord};
 pub use series::{body_weight, TimeSeries};
 pub use side::{ContactGroups, Side};
 pub use sto::{Block, MocoTable};

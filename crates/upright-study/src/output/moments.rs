@@ -122,7 +122,10 @@ mod tests {
             .iter()
             .position(|a| a.name == "knee_angle_r_act")
             .unwrap();
-        assert!((moments[k] - c[a]).abs() < 1e-12);
+        // Actuator plus the knee's passive moment (Anderson 1999 as in models/README.md).
+        let qk = q[k];
+        let passive = -6.09 * (33.94 * (qk - 0.13)).exp() + 11.03 * (-11.33 * (qk + 2.4)).exp();
+        assert!((moments[k] - c[a] - passive).abs() < 1e-12);
         let ty = m.dof_index("pelvis_ty").unwrap();
         assert_eq!(moments[ty], 0.0);
     }

@@ -73,6 +73,14 @@ pub struct Summary {
     /// smoothing b) and tendon model as used (absent for torque-driven ones).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub muscles: Option<MuscleSettings>,
+    /// Torque-driven predictions: the motion against published bands
+    /// ([`super::plausibility`]; absent in summaries written before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plausibility: Option<super::Plausibility>,
+    /// Multi-start predictions: every start and which one was kept (absent for a single
+    /// start).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<super::SearchSummary>,
 }
 
 /// How a result was made: what `upright report` shows besides the figures, and where it
@@ -148,6 +156,8 @@ impl Summary {
                 .collect(),
             run: None,
             muscles: None,
+            plausibility: None,
+            search: None,
         }
     }
 
@@ -223,6 +233,8 @@ mod tests {
                 amount: 1e-7,
             }],
             muscles: None,
+            plausibility: None,
+            search: None,
             run: Some(RunInfo {
                 study_file: "studies/s.toml".into(),
                 model_file: "/m/model.osim".into(),

@@ -38,6 +38,8 @@ pub struct Prepared {
     pub settings: SolverSettings,
     /// The spheres (indices into the model's spheres) a first guess keeps on the floor.
     pub planted: Vec<usize>,
+    /// The times and coordinates the first guess passes through (the via path).
+    pub guess_path: (Vec<f64>, Vec<Vec<f64>>),
 }
 
 /// `study` with `parameters` (name, SI value) applied, and its file name for messages.
@@ -175,7 +177,12 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
     )?;
     let rows = 2 * mesh.intervals + 1;
     let (times, qs) = path::through_knots(f.model(), &knots, &planted, rows, dguess);
-    let guess = f.guess(&task, &times, &qs);
+    let mut guess = f.guess(&task, &times, &qs);
+    let guess_path = (times, qs);
+    if let Some(path) = &study.first_guess.file {
+        let path = study.resolve(path);
+        guess = read_guess(f, &path).map_err(|e| format!("{file}: first_guess.file: {e}"))?;
+    }
     Ok(Prepared {
         parameters: parameters.to_vec(),
         study,
@@ -184,7 +191,21 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
         guess,
         settings,
         planted,
+        guess_path,
     })
+}
+
+/// The trajectory in `path` in `f`'s variables.
+fn read_guess(f: &AnyFormulation, path: &Path) -> Result<Trajectory, String> {
+    match f {
+        AnyFormulation::Torque(t) => crate::output::read_sto(path, t.model())
+            .map(|traj| f.from_written(&traj))
+            .map_err(|e| e.to_string()),
+        AnyFormulation::Muscle(_) => Err(format!(
+            "{}: reading a muscle-driven trajectory is not supported yet; accepted: a torque-driven study's solution.sto",
+            path.display()
+        )),
+    }
 }
 
 impl Prepared {
@@ -246,22 +267,54 @@ impl Prepared {
         }
     }
 
+    /// A first guess of this problem through coordinates `q[i]` at `times[i]`.
+    pub fn guess_through(&self, times: &[f64], q: &[Vec<f64>]) -> Trajectory {
+        self.formulation().guess(&self.task, times, q)
+    }
+
+    /// The coordinates of the straight path from the start to the end posture on the
+    /// first guess's times (planted spheres kept in place).
+    pub fn interpolation_path(&self) -> Vec<Vec<f64>> {
+        let knots = [
+            (0.0, self.task.q_start.clone()),
+            (1.0, self.task.q_end.clone()),
+        ];
+        let (times, _) = &self.guess_path;
+        let duration = times.last().copied().unwrap_or(0.0);
+        path::through_knots(self.model(), &knots, &self.planted, times.len(), duration).1
+    }
+
+    /// Solves from `guess`, a trajectory in this problem's own variables.
+    pub fn solve_guess(
+        &self,
+        guess: &Trajectory,
+        progress: Option<Progress<'_>>,
+    ) -> Result<Solution, String> {
+        let t = &self.transcription;
+        let x = t.initial_point(guess).map_err(|e| e.to_string())?;
+        let start = NlpStart {
+            x,
+            multipliers: None,
+        };
+        let mut solution = t
+            .solve_from(&start, &self.settings, progress, 0.0)
+            .map_err(|e| e.to_string())?;
+        let written = self.formulation().written(solution.reached());
+        solution.replace_trajectory(written);
+        Ok(solution)
+    }
+
     /// Solves from the first guess, or from `start` (e.g. a neighbouring problem's
-    /// trajectory; primal only).
+    /// trajectory, as results give it; primal only). The solution's trajectory is the
+    /// written one ([`Formulation::written`]).
     pub fn solve(
         &self,
         start: Option<&Trajectory>,
         progress: Option<Progress<'_>>,
     ) -> Result<Solution, String> {
-        let t = &self.transcription;
-        let x = t
-            .initial_point(start.unwrap_or(&self.guess))
-            .map_err(|e| e.to_string())?;
-        let start = NlpStart {
-            x,
-            multipliers: None,
-        };
-        t.solve_from(&start, &self.settings, progress, 0.0)
-            .map_err(|e| e.to_string())
+        match start {
+            Some(s) => self.solve_guess(&self.formulation().from_written(s), progress),
+            None => self.solve_guess(&self.guess, progress),
+        }
     }
 }

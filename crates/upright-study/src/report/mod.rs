@@ -4,13 +4,15 @@
 //!
 //! - [`result`]: a result folder as the report reads it; [`figure`]: its stick figure.
 //! - [`plots`]: which plots; [`plot`]: one plot as SVG; [`palette`]: line styles.
-//! - [`tables`]: outcome, failures, peaks, validation; [`page`]: the page.
+//! - [`tables`]: outcome, failures, peaks, validation; [`plausibility`]: the motion
+//!   against published bands; [`page`]: the page.
 
 pub mod figure;
 mod html;
 pub mod ioc;
 pub mod page;
 pub mod palette;
+pub mod plausibility;
 pub mod plot;
 pub mod plots;
 pub mod result;

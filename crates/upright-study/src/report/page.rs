@@ -192,6 +192,7 @@ pub fn page(
             .unwrap_or_default(),
     );
     s.push_str(&tables::failures(results));
+    s.push_str(&super::plausibility::warnings(results));
     if !results.is_empty() {
         motion_part(&mut s, results, validations);
     }
@@ -251,6 +252,11 @@ fn motion_part(s: &mut String, results: &[ReportResult], validations: &[(String,
     s.push_str(&tables::outcome(results));
     s.push_str("<h2>Peaks</h2>");
     s.push_str(&tables::peaks(results));
+    let plausibility = super::plausibility::table(results);
+    if !plausibility.is_empty() {
+        s.push_str("<h2>Plausibility</h2>");
+        s.push_str(&plausibility);
+    }
     if !validations.is_empty() {
         s.push_str("<h2>Validation against experimental data</h2>");
         for (label, v) in validations {

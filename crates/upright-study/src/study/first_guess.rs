@@ -44,6 +44,11 @@ pub struct FirstGuess {
     /// Intermediate postures, in time order.
     #[serde(default)]
     pub via: Vec<ViaPosture>,
+    /// A trajectory file to start from instead (upright's `solution.sto` or a
+    /// MocoTrajectory of the same model, interpolated onto the mesh in normalised time);
+    /// relative to the study file. `upright predict --guess` overrides it.
+    #[serde(default)]
+    pub file: Option<std::path::PathBuf>,
 }
 
 impl FirstGuess {

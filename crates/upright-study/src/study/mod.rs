@@ -12,6 +12,7 @@ mod mesh;
 mod muscles;
 mod posture;
 mod prosthesis;
+mod search;
 mod solver;
 mod sweep;
 mod task;
@@ -21,6 +22,7 @@ pub use mesh::MeshSpec;
 pub use muscles::{MuscleSpec, TendonChoice};
 pub use posture::{solve_posture, Phase, PostureSpec, Postures};
 pub use prosthesis::Prosthesis;
+pub use search::{Search, STRATEGIES};
 pub use solver::SolverSpec;
 use std::collections::BTreeMap;
 pub use sweep::{Sweep, PARAMETERS};
@@ -114,6 +116,9 @@ pub struct Study {
     /// Parameter lists for `upright sweep`.
     #[serde(default)]
     pub sweep: Sweep,
+    /// Starts of the search for the best optimum.
+    #[serde(default)]
+    pub search: Search,
     /// Where the file was read from (set by [`Study::read`]).
     #[serde(skip)]
     pub source: PathBuf,
@@ -188,6 +193,7 @@ impl Study {
         self.first_guess
             .check()
             .map_err(|e| format!("{file}: {e}"))?;
+        self.search.check().map_err(|e| format!("{file}: {e}"))?;
         let ga = task.guess_activation;
         if !(0.0..=1.0).contains(&ga) {
             return Err(format!(
@@ -217,9 +223,14 @@ impl Study {
 
     /// The model file, resolved against the study file's folder.
     pub fn model_path(&self) -> PathBuf {
+        self.resolve(&self.model)
+    }
+
+    /// `path` as given in the study file: relative to the file's folder unless absolute.
+    pub fn resolve(&self, path: &Path) -> PathBuf {
         match self.source.parent() {
-            Some(dir) if self.model.is_relative() => dir.join(&self.model),
-            _ => self.model.clone(),
+            Some(dir) if path.is_relative() => dir.join(path),
+            _ => path.to_path_buf(),
         }
     }
 }

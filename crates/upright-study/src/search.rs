@@ -1,0 +1,202 @@
+//! The search for the best optimum of one prediction: solve from every start of the
+//! study's `[search]` section (in parallel), keep the lowest converged objective, and say
+//! which starts ended in the same optimum.
+//!
+//! The result does not depend on how many threads run it: each start's guess depends on
+//! the study alone (see [`crate::study::Search`]), each solve is deterministic, and the
+//! best is chosen by objective with ties broken by start index.
+
+use crate::output::{SearchSummary, StartRecord};
+use crate::prepare::Prepared;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+use upright_ocp::{Solution, Trajectory};
+
+/// Two converged starts are in the same optimum when their objectives agree to this
+/// relative tolerance and their coordinates to [`SAME_COORDINATES`] everywhere.
+pub const SAME_OBJECTIVE: f64 = 1e-6;
+/// Largest coordinate difference (rad or m) at any grid point within one optimum.
+pub const SAME_COORDINATES: f64 = 1e-3;
+
+/// A small deterministic generator (SplitMix64) for the perturbations.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [-1, 1].
+    fn symmetric(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+/// The first guess of start `k` of `prepared`'s search, in the problem's own variables.
+pub fn start_guess(prepared: &Prepared, k: usize) -> Trajectory {
+    let search = &prepared.study.search;
+    let (times, via) = &prepared.guess_path;
+    match search.strategy(k) {
+        "interpolation" => prepared.guess_through(times, &prepared.interpolation_path()),
+        "perturbation" => {
+            let model = prepared.model();
+            let mut rng = SplitMix(search.seed ^ (k as u64).wrapping_mul(0xA076_1D64_78BD_642F));
+            let rotational: Vec<bool> = model
+                .dofs()
+                .iter()
+                .map(|&c| {
+                    model.coordinates[c].motion == upright_model::coordinate::MotionType::Rotational
+                })
+                .collect();
+            let r: Vec<f64> = rotational
+                .iter()
+                .map(|&rot| if rot { rng.symmetric() } else { 0.0 })
+                .collect();
+            let duration = times.last().copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
+            let bounds = &prepared.task.coordinate_bounds;
+            let q: Vec<Vec<f64>> = times
+                .iter()
+                .zip(via)
+                .map(|(&t, q)| {
+                    let bump = (std::f64::consts::PI * t / duration).sin();
+                    q.iter()
+                        .zip(&r)
+                        .zip(bounds)
+                        .map(|((&v, &ri), b)| {
+                            (v + search.perturbation * ri * bump).clamp(b.lower, b.upper)
+                        })
+                        .collect()
+                })
+                .collect();
+            prepared.guess_through(times, &q)
+        }
+        // "via" (the checked study accepts nothing else).
+        _ => prepared.guess.clone(),
+    }
+}
+
+/// Whether converged solutions `a` and `b` are the same optimum.
+fn same_optimum(a: &Solution, b: &Solution, ndof: usize) -> bool {
+    let scale = a.objective.abs().max(b.objective.abs()).max(1.0);
+    if (a.objective - b.objective).abs() > SAME_OBJECTIVE * scale {
+        return false;
+    }
+    let (ta, tb) = (a.reached(), b.reached());
+    ta.states.len() == tb.states.len()
+        && ta.states.iter().zip(&tb.states).all(|(x, y)| {
+            x[..ndof]
+                .iter()
+                .zip(&y[..ndof])
+                .all(|(p, q)| (p - q).abs() <= SAME_COORDINATES)
+        })
+}
+
+/// Solves every start of `prepared`'s search on at most `jobs` threads; `done` hears of
+/// each finished start (its record, how many are done, seconds since the search
+/// began). Returns the kept solution (the lowest converged objective, ties to the lower
+/// index; the lowest objective of all if none converged) and the search's summary.
+pub fn search(
+    prepared: &Prepared,
+    jobs: usize,
+    done: &(dyn Fn(&StartRecord, usize, f64) + Sync),
+) -> Result<(Solution, SearchSummary), String> {
+    let n = prepared.study.search.starts;
+    let begin = Instant::now();
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<(Solution, f64), String>>>> =
+        Mutex::new((0..n).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, n) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                if k >= n {
+                    break;
+                }
+                let t0 = Instant::now();
+                let guess = start_guess(prepared, k);
+                let r = prepared
+                    .solve_guess(&guess, None)
+                    .map(|s| (s, t0.elapsed().as_secs_f64()));
+                let record = r.as_ref().ok().map(|(s, secs)| StartRecord {
+                    index: k,
+                    strategy: prepared.study.search.strategy(k).to_string(),
+                    status: s.status,
+                    iterations: s.iterations,
+                    objective: s.objective,
+                    seconds: *secs,
+                    optimum: None,
+                });
+                if let Ok(mut all) = results.lock() {
+                    all[k] = Some(r);
+                }
+                let count = finished.fetch_add(1, Ordering::SeqCst) + 1;
+                if let Some(rec) = record {
+                    done(&rec, count, begin.elapsed().as_secs_f64());
+                }
+            });
+        }
+    });
+    let all = results
+        .into_inner()
+        .map_err(|_| "a search thread panicked".to_string())?;
+    let mut solved: Vec<(usize, Solution, f64)> = Vec::new();
+    let mut errors = Vec::new();
+    for (k, r) in all.into_iter().enumerate() {
+        match r {
+            Some(Ok((s, secs))) => solved.push((k, s, secs)),
+            Some(Err(e)) => errors.push(format!("start {k}: {e}")),
+            None => errors.push(format!("start {k}: not run")),
+        }
+    }
+    if solved.is_empty() {
+        return Err(format!("every start failed: {}", errors.join("; ")));
+    }
+    let ndof = prepared.model().ndof();
+    let mut records: Vec<StartRecord> = Vec::new();
+    for (i, (k, s, secs)) in solved.iter().enumerate() {
+        let optimum = s.converged().then(|| {
+            solved[..i]
+                .iter()
+                .find(|(_, o, _)| o.converged() && same_optimum(o, s, ndof))
+                .map_or(*k, |(j, _, _)| *j)
+        });
+        records.push(StartRecord {
+            index: *k,
+            strategy: prepared.study.search.strategy(*k).to_string(),
+            status: s.status,
+            iterations: s.iterations,
+            objective: s.objective,
+            seconds: *secs,
+            optimum,
+        });
+    }
+    let any_converged = solved.iter().any(|(_, s, _)| s.converged());
+    let best = solved
+        .iter()
+        .filter(|(_, s, _)| s.converged() || !any_converged)
+        .min_by(|a, b| a.1.objective.total_cmp(&b.1.objective).then(a.0.cmp(&b.0)))
+        .map(|(k, _, _)| *k)
+        .unwrap_or(solved[0].0);
+    let mut optima: Vec<usize> = records.iter().filter_map(|r| r.optimum).collect();
+    optima.sort_unstable();
+    optima.dedup();
+    let solution = solved
+        .into_iter()
+        .find(|(k, _, _)| *k == best)
+        .map(|(_, s, _)| s)
+        .ok_or("the best start vanished")?;
+    Ok((
+        solution,
+        SearchSummary {
+            starts: records,
+            best,
+            optima: optima.len(),
+        },
+    ))
+}
