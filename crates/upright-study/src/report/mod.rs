@@ -2,10 +2,12 @@
 //! sweep): a stick-figure animation, plots over normalised time, the run's outcome, the
 //! peaks table and, given experimental data, validation figures and mean ± 2 SD bands.
 //!
-//! - [`result`]: a result folder as the report reads it; [`figure`]: its stick figure.
+//! - [`result`]: a result folder as the report reads it; [`figure`]: its stick figure;
+//!   [`anatomy`] finds its pelvis, trunk and legs, [`prosthesis`] its prosthetic bodies.
 //! - [`plots`]: which plots; [`plot`]: one plot as SVG; [`palette`]: line styles.
 //! - [`tables`]: outcome, failures, peaks, validation; [`page`]: the page.
 
+pub mod anatomy;
 pub mod figure;
 mod html;
 pub mod ioc;
@@ -13,9 +15,12 @@ pub mod page;
 pub mod palette;
 pub mod plot;
 pub mod plots;
+pub mod prosthesis;
 pub mod result;
 pub mod strobe;
 pub mod tables;
+#[cfg(test)]
+pub(crate) mod test_models;
 
 pub use ioc::{is_ioc_dir, IocResult};
 pub use plot::Plot;
