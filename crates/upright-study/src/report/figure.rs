@@ -1,12 +1,21 @@
-//! The stick figure of a trajectory in the sagittal (ground x-y) plane: one point per
-//! joint centre, segments from each body's joint centre to its children's, to its contact
-//! spheres (feet) or, for a body with neither (trunk, head), through its centre of mass
-//! to twice that distance; contact spheres as circles; the ground and seat half-spaces as
-//! lines; and per contact group (each foot, the seat) the total contact force as an arrow
-//! from its centre of pressure.
+//! The figure of a trajectory in the sagittal (ground x-y) plane, drawn as a body: the
+//! model's pelvis, trunk with head, thighs, shanks and feet found from its joint tree and
+//! geometry ([`super::anatomy`], [`super::silhouette`]), a prosthesis's socket, pylon and
+//! foot marked ([`super::prosthesis`]), and any other body as a stick between joint
+//! centres (to its children's, to its contact spheres, or through its centre of mass to
+//! twice that distance); contact spheres as circles; the floor and the seat
+//! ([`super::scenery`]); and per contact group (each foot, the seat) the total contact
+//! force as an arrow from its centre of pressure.
 
+use super::anatomy::Anatomy;
+use super::anchor::{down, Anchor, Anchors};
+use super::parts::{Part, Piece, Shape};
+use super::prosthesis::prosthetic_bodies;
+use super::scenery::{scenery, Layout};
+pub use super::scenery::{SceneLine, SceneShape};
+use super::silhouette::Builder;
 use crate::output::{ContactGroups, Side};
-use upright_model::dynamics::{contact_forces, kinematics};
+use upright_model::dynamics::{contact_forces, kinematics, Kinematics};
 use upright_model::math::Vec3;
 use upright_model::Model;
 use upright_ocp::Trajectory;
@@ -20,25 +29,17 @@ pub struct Arrow {
     pub force_bw: [f64; 2],
 }
 
-/// A line of the scenery (m).
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneLine {
-    /// What it is (`floor`, `seat`, or the half-space's name).
-    pub name: String,
-    /// End points.
-    pub from: [f64; 2],
-    /// End points.
-    pub to: [f64; 2],
-}
-
-/// The stick figure over time.
+/// The figure over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StickFigure {
     /// Times (s).
     pub times: Vec<f64>,
     /// Per time, every point's x, y (m).
     pub points: Vec<Vec<[f64; 2]>>,
-    /// Segments as pairs of point indices.
+    /// What is drawn, in drawing order (the far leg first, the near leg last).
+    pub pieces: Vec<Piece>,
+    /// The pieces' straight lines as pairs of point indices (for readers that draw lines
+    /// only).
     pub segments: Vec<[usize; 2]>,
     /// Per segment: 0 for the trunk, `k + 1` for a segment of side `k`'s leg (so that the
     /// far leg can be drawn lighter where the legs overlap in the sagittal view).
@@ -49,13 +50,43 @@ pub struct StickFigure {
     pub force_groups: Vec<String>,
     /// Per time, per force group, the arrow (`None` when the force is below 1 N).
     pub arrows: Vec<Vec<Option<Arrow>>>,
-    /// Floor and seat.
+    /// Floor, chair legs, and any other ground plane as lines.
     pub scenery: Vec<SceneLine>,
+    /// The seat.
+    pub scenery_shapes: Vec<SceneShape>,
+    /// The sides (indices of the report's sides) whose leg has a prosthesis.
+    pub prosthetic_sides: Vec<usize>,
 }
 
-/// What each point of the figure follows: a point fixed on a body (body, location in it).
-#[derive(Debug, Clone, Copy)]
-struct Anchor(usize, Vec3<f64>);
+/// The pieces of `model` at the pose `kin` (the first frame), their points added to
+/// `anchors`; with the anatomy when one is found.
+fn pieces(
+    model: &Model,
+    groups: &ContactGroups,
+    sides: &[Side],
+    kin: &Kinematics<f64>,
+    anchors: &mut Anchors,
+) -> (Vec<Piece>, Option<Anatomy>) {
+    let g = down(model.gravity);
+    let layer_of = body_layers(model, sides);
+    let Some(a) = Anatomy::find(model, groups, sides, kin, -g) else {
+        let none = vec![false; model.bodies.len()];
+        return (sticks(model, &none, &layer_of, anchors), None);
+    };
+    let prosthetic = prosthetic_bodies(model, &a.legs);
+    let mut b = Builder::new(model, kin, g, anchors);
+    let mut out = Vec::new();
+    for leg in a.legs.iter().filter(|l| l.side >= 1) {
+        out.extend(b.leg(&a, leg, &prosthetic));
+    }
+    out.extend(b.trunk(&a));
+    out.extend(b.pelvis(&a));
+    for leg in a.legs.iter().filter(|l| l.side == 0) {
+        out.extend(b.leg(&a, leg, &prosthetic));
+    }
+    out.extend(sticks(model, &a.covered(model), &layer_of, anchors));
+    (out, Some(a))
+}
 
 impl StickFigure {
     /// The figure of `traj` (states `q` then `u` of `model`, one column per coordinate
@@ -67,67 +98,22 @@ impl StickFigure {
         sides: &[Side],
         body_weight: f64,
     ) -> Self {
-        let nb = model.bodies.len();
-        let layer_of = body_layers(model, sides);
-        let mut anchors: Vec<Anchor> = Vec::new();
-        // The joint centre of each body (its joint's M frame origin).
-        let mut centre: Vec<Option<usize>> = vec![None; nb];
-        for j in &model.joints {
-            centre[j.child] = Some(anchors.len());
-            anchors.push(Anchor(j.child, j.x_bm.p));
-        }
-        let mut segments = Vec::new();
-        let mut layers = Vec::new();
-        let mut circles = Vec::new();
-        let mut sphere_point = vec![None; model.spheres.len()];
-        for (b, body) in model.bodies.iter().enumerate().skip(1) {
-            let Some(own) = centre[b] else { continue };
-            let children: Vec<usize> = model
-                .joints
-                .iter()
-                .filter(|j| j.parent == b)
-                .filter_map(|j| centre[j.child])
-                .collect();
-            for j in model.joints.iter().filter(|j| j.parent == b) {
-                if let Some(c) = centre[j.child] {
-                    segments.push([own, c]);
-                    layers.push(layer_of[j.child]);
-                }
-            }
-            let spheres: Vec<usize> = (0..model.spheres.len())
-                .filter(|&s| model.spheres[s].body == b)
-                .collect();
-            let mut sphere_points = Vec::new();
-            for &s in &spheres {
-                let k = anchors.len();
-                anchors.push(Anchor(b, model.spheres[s].center));
-                circles.push((k, model.spheres[s].radius));
-                sphere_point[s] = Some(k);
-                sphere_points.push((model.spheres[s].center.x, k));
-            }
-            if children.is_empty() {
-                if sphere_points.is_empty() {
-                    let Anchor(_, origin) = anchors[own];
-                    let tip = origin + (body.com - origin).scale(2.0);
-                    segments.push([own, anchors.len()]);
-                    layers.push(layer_of[b]);
-                    anchors.push(Anchor(b, tip));
-                } else {
-                    // A foot: the joint centre to each sphere, the spheres heel to toe.
-                    sphere_points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    for &(_, k) in &sphere_points {
-                        segments.push([own, k]);
-                        layers.push(layer_of[b]);
-                    }
-                    for w in sphere_points.windows(2) {
-                        segments.push([w[0].1, w[1].1]);
-                        layers.push(layer_of[b]);
-                    }
-                }
-            }
-        }
         let n = model.ndof();
         let na = model.actuators.len();
+        let zeros = vec![0.0; n];
+        let q0 = match traj.states.first() {
+            Some(x) if x.len() >= n => x[..n].to_vec(),
+            _ => model.default_q(),
+        };
+        let kin0 = kinematics(model, &q0, &zeros, &zeros);
+        let g = down(model.gravity);
+        let mut anchors = Anchors::default();
+        let (pieces, anatomy) = pieces(model, groups, sides, &kin0, &mut anchors);
+        let circles: Vec<(usize, f64)> = model
+            .spheres
+            .iter()
+            .map(|s| (anchors.add(Anchor::Fixed(s.body, s.center)), s.radius))
+            .collect();
         let mut force_groups: Vec<String> = groups.feet.iter().map(|f| f.label.clone()).collect();
         let mut pair_groups: Vec<&[usize]> =
             groups.feet.iter().map(|f| f.pairs.as_slice()).collect();
@@ -140,18 +126,9 @@ impl StickFigure {
         for (x, c) in traj.states.iter().zip(&traj.controls) {
             let (q, u) = x.split_at(n.min(x.len()));
             let udot = c.get(na..).unwrap_or(&[]);
-            let zeros = vec![0.0; n];
             let udot = if udot.len() == n { udot } else { &zeros };
             let kin = kinematics(model, q, u, udot);
-            points.push(
-                anchors
-                    .iter()
-                    .map(|&Anchor(b, p)| {
-                        let g = kin.bodies[b].point_position(p);
-                        [g.x, g.y]
-                    })
-                    .collect(),
-            );
+            points.push(anchors.positions(&kin, g));
             let contact = contact_forces(model, &kin);
             arrows.push(
                 pair_groups
@@ -175,30 +152,43 @@ impl StickFigure {
                     .collect(),
             );
         }
-        let seat_points: Vec<usize> = groups
+        let layout = layout(model, groups, &kin0, anatomy.as_ref(), &pieces, &points);
+        let seat_planes: Vec<usize> = groups
             .seat
             .iter()
             .filter_map(|&i| model.contacts.get(i))
-            .filter_map(|c| sphere_point[c.sphere])
+            .map(|c| c.half_space)
             .collect();
-        let seat_x = points
-            .first()
-            .filter(|_| !seat_points.is_empty())
-            .map(|f| seat_points.iter().map(|&k| f[k][0]).sum::<f64>() / seat_points.len() as f64);
-        let scenery = scenery(model, groups, &points, seat_x);
+        let (scenery, scenery_shapes) = scenery(model, &seat_planes, &layout);
+        let (mut segments, mut layers) = (Vec::new(), Vec::new());
+        for p in &pieces {
+            if let Shape::Line(s) = p.shape {
+                segments.push(s);
+                layers.push(p.layer);
+            }
+        }
+        let mut prosthetic_sides: Vec<usize> = pieces
+            .iter()
+            .filter(|p| p.part.is_prosthetic() && p.layer >= 1)
+            .map(|p| p.layer - 1)
+            .collect();
+        prosthetic_sides.dedup();
         Self {
             times: traj.times.clone(),
             points,
+            pieces,
             segments,
             layers,
             circles,
             force_groups,
             arrows,
             scenery,
+            scenery_shapes,
+            prosthetic_sides,
         }
     }
 
-    /// Smallest and largest x and y over every point and circle of every time (m).
+    /// Smallest and largest x and y over every point, disc and circle of every time (m).
     pub fn bounds(&self) -> [f64; 4] {
         let mut b = [
             f64::INFINITY,
@@ -206,12 +196,26 @@ impl StickFigure {
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         ];
+        let mut round: Vec<(usize, f64)> = self.circles.clone();
+        for p in &self.pieces {
+            if let Shape::Disc(c, r) = p.shape {
+                round.push((c, r));
+            }
+        }
         for frame in &self.points {
             for p in frame {
                 b[0] = b[0].min(p[0]);
                 b[1] = b[1].min(p[1]);
                 b[2] = b[2].max(p[0]);
                 b[3] = b[3].max(p[1]);
+            }
+            for &(i, r) in &round {
+                if let Some(p) = frame.get(i) {
+                    b[0] = b[0].min(p[0] - r);
+                    b[1] = b[1].min(p[1] - r);
+                    b[2] = b[2].max(p[0] + r);
+                    b[3] = b[3].max(p[1] + r);
+                }
             }
         }
         b
@@ -246,53 +250,135 @@ fn body_layers(model: &Model, sides: &[Side]) -> Vec<usize> {
         .collect()
 }
 
-/// The ground-fixed half-spaces as lines: the seat from 0.25 m behind to 0.1 m in front of
-/// `seat_x` (its spheres' mean x at the first time), any other 1 m either side of the
-/// figure.
-fn scenery(
+/// What the scenery needs of the figure: its extent over `points`, and at the first
+/// frame (`kin`) the seat spheres, the thighs' middles and the lowest point of feet
+/// welded to ground.
+fn layout(
     model: &Model,
     groups: &ContactGroups,
+    kin: &Kinematics<f64>,
+    anatomy: Option<&Anatomy>,
+    pieces: &[Piece],
     points: &[Vec<[f64; 2]>],
-    seat_x: Option<f64>,
-) -> Vec<SceneLine> {
+) -> Layout {
     let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
     for p in points.iter().flatten() {
         xmin = xmin.min(p[0]);
         xmax = xmax.max(p[0]);
     }
-    if !xmin.is_finite() {
-        (xmin, xmax) = (-1.0, 1.0);
+    let world = |b: usize, p: Vec3<f64>| kin.bodies[b].point_position(p);
+    let seat_spheres = groups
+        .seat
+        .iter()
+        .filter_map(|&i| model.contacts.get(i))
+        .filter_map(|c| model.spheres.get(c.sphere))
+        .map(|s| (world(s.body, s.center).x, s.radius))
+        .collect();
+    let mut layout = Layout {
+        x_range: xmin.is_finite().then_some([xmin, xmax]),
+        seat_spheres,
+        forward: anatomy.map_or(1.0, |a| a.forward),
+        ..Layout::default()
+    };
+    let Some(a) = anatomy else {
+        return layout;
+    };
+    let joint = |j: usize, b: usize| world(b, super::anatomy::joint_on(model, j, b));
+    for leg in &a.legs {
+        if let (Some(&t0), Some(&t1)) = (leg.thigh.first(), leg.thigh.last()) {
+            layout
+                .mid_thighs
+                .push(0.5 * (joint(leg.hip, t0).x + joint(leg.knee, t1).x));
+        }
     }
-    let mut lines = Vec::new();
-    for (h, hs) in model.half_spaces.iter().enumerate() {
-        if hs.body != 0 {
+    let welded = |b: &usize| {
+        model.bodies[*b]
+            .joint
+            .is_some_and(|j| model.joints[j].parent == 0 && model.joints[j].coordinates.is_empty())
+    };
+    let mut low = f64::INFINITY;
+    if let Some(frame) = points.first() {
+        for leg in a.legs.iter().filter(|l| l.foot.iter().any(welded)) {
+            let feet = pieces.iter().filter(|p| {
+                p.layer == leg.side + 1 && matches!(p.part, Part::Foot | Part::ProstheticFoot)
+            });
+            for p in feet {
+                if let Shape::Polygon(ids) = &p.shape {
+                    for q in ids.iter().filter_map(|&i| frame.get(i)) {
+                        low = low.min(q[1]);
+                    }
+                }
+            }
+        }
+    }
+    layout.welded_feet_y = low.is_finite().then_some(low);
+    layout
+}
+
+/// Sticks for the bodies not `covered` by the anatomy: from each body's joint centre to
+/// its children's, or for a body without children to each of its contact spheres (heel
+/// to toe, then sphere to sphere), or through its centre of mass to twice that distance.
+/// `layer_of` gives each body's layer.
+fn sticks(
+    model: &Model,
+    covered: &[bool],
+    layer_of: &[usize],
+    anchors: &mut Anchors,
+) -> Vec<Piece> {
+    let mut out = Vec::new();
+    let centre = |b: usize| {
+        model.bodies[b]
+            .joint
+            .map(|j| Anchor::Fixed(b, model.joints[j].x_bm.p))
+    };
+    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+        if covered[b] {
             continue;
         }
-        // The plane through the frame origin, normal to its x axis.
-        let normal = hs.pose.r.mul_vec_f(Vec3::new(1.0, 0.0, 0.0));
-        let o = hs.pose.p;
-        let tangent = [-normal.y, normal.x];
-        if tangent[0].abs() < 1e-9 {
-            continue; // A plane seen edge-on in neither direction of the drawing.
-        }
-        let is_seat = groups
-            .seat
+        let Some(own) = centre(b) else { continue };
+        let own = anchors.add(own);
+        let stick = |p: usize, q: usize, layer: usize| Piece {
+            part: Part::Stick,
+            layer,
+            shape: Shape::Line([p, q]),
+        };
+        let children: Vec<usize> = model
+            .joints
             .iter()
-            .any(|&i| model.contacts.get(i).is_some_and(|c| c.half_space == h));
-        let (a, b) = match (is_seat, seat_x) {
-            (true, Some(x)) => (x - 0.25, x + 0.1),
-            _ => (xmin - 1.0, xmax + 1.0),
-        };
-        // Points of the plane at ground x = a and x = b.
-        let at = |x: f64| {
-            let s = (x - o.x) / tangent[0];
-            [x, o.y + s * tangent[1]]
-        };
-        lines.push(SceneLine {
-            name: hs.name.clone(),
-            from: at(a),
-            to: at(b),
-        });
+            .filter(|j| j.parent == b)
+            .map(|j| j.child)
+            .collect();
+        for &c in &children {
+            if let Some(a) = centre(c) {
+                let k = anchors.add(a);
+                out.push(stick(own, k, layer_of[c]));
+            }
+        }
+        if !children.is_empty() {
+            continue;
+        }
+        let mut spheres: Vec<(f64, usize)> = model
+            .spheres
+            .iter()
+            .filter(|s| s.body == b)
+            .map(|s| (s.center.x, anchors.add(Anchor::Fixed(b, s.center))))
+            .collect();
+        if spheres.is_empty() {
+            let Anchor::Fixed(_, origin) = anchors.list[own] else {
+                continue;
+            };
+            let tip = anchors.add(Anchor::Fixed(b, origin + (body.com - origin).scale(2.0)));
+            out.push(stick(own, tip, layer_of[b]));
+            continue;
+        }
+        // A foot: the joint centre to each sphere, the spheres heel to toe.
+        spheres.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for &(_, k) in &spheres {
+            out.push(stick(own, k, layer_of[b]));
+        }
+        for w in spheres.windows(2) {
+            out.push(stick(w[0].1, w[1].1, layer_of[b]));
+        }
     }
-    lines
+    out
 }

@@ -2,21 +2,27 @@
 //! sweep): a stick-figure animation, plots over normalised time, the run's outcome, the
 //! peaks table and, given experimental data, validation figures and mean ± 2 SD bands.
 //!
-//! - [`result`]: a result folder as the report reads it; [`figure`]: its stick figure;
-//!   [`anatomy`] finds its pelvis, trunk and legs, [`prosthesis`] its prosthetic bodies.
+//! - [`result`]: a result folder as the report reads it; [`figure`]: its figure, drawn
+//!   as a body: [`anatomy`] finds pelvis, trunk and legs, [`prosthesis`] the prosthetic
+//!   bodies, [`silhouette`] shapes them into [`parts`] on [`anchor`] points, [`scenery`]
+//!   adds floor and seat.
 //! - [`plots`]: which plots; [`plot`]: one plot as SVG; [`palette`]: line styles.
 //! - [`tables`]: outcome, failures, peaks, validation; [`page`]: the page.
 
 pub mod anatomy;
+pub mod anchor;
 pub mod figure;
 mod html;
 pub mod ioc;
 pub mod page;
 pub mod palette;
+pub mod parts;
 pub mod plot;
 pub mod plots;
 pub mod prosthesis;
 pub mod result;
+pub mod scenery;
+pub mod silhouette;
 pub mod strobe;
 pub mod tables;
 #[cfg(test)]
