@@ -26,6 +26,16 @@ fn predict(out: &Path, set: &str) {
 }
 
 /// The JSON data block of a report page.
+/// The parts of a result's figure in the page's data (`part` of each piece).
+fn parts(result: &serde_json::Value) -> Vec<String> {
+    result["pieces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["part"].as_str().unwrap().to_string())
+        .collect()
+}
+
 fn page_data(html: &str) -> serde_json::Value {
     let start = html
         .find("<script id=\"report-data\" type=\"application/json\">")
@@ -108,6 +118,26 @@ fn report_of_a_sweep_folder_with_svg_and_png_files() {
         })
         .fold(f64::INFINITY, f64::min);
     assert!(lowest.abs() < 0.01, "lowest sphere bottom at {lowest} m");
+    // Drawn as a body, the amputated (left, near) side's socket, pylon and foot marked.
+    let parts = parts(r);
+    for part in [
+        "pelvis",
+        "trunk",
+        "neck",
+        "head",
+        "thigh",
+        "shank",
+        "foot",
+        "socket",
+        "pylon",
+        "prosthetic-foot",
+    ] {
+        assert!(parts.contains(&part.to_string()), "no {part} in {parts:?}");
+    }
+    assert!(
+        html.contains("prosthesis, amputated side"),
+        "the strip has no key"
+    );
     // Every plot as a file; PNGs are PNGs.
     let svgs = std::fs::read_dir(dir.join("svg")).unwrap().count();
     let pngs: Vec<PathBuf> = std::fs::read_dir(dir.join("png"))
@@ -374,6 +404,11 @@ fn report_of_a_muscle_driven_prediction() {
     for (a, b) in all.iter().zip(&id) {
         assert!((a - b).abs() < 1e-3 * scale, "{a} vs {b}");
     }
-    assert!(data["results"][0]["segments"].as_array().unwrap().len() >= 4);
+    // The squat model is drawn as a body on one anatomical leg, its foot welded to ground.
+    let parts = parts(&data["results"][0]);
+    for part in ["pelvis", "trunk", "head", "thigh", "shank", "foot"] {
+        assert!(parts.contains(&part.to_string()), "no {part} in {parts:?}");
+    }
+    assert!(!parts.iter().any(|p| p == "prosthetic-foot" || p == "stick"));
     std::fs::remove_dir_all(&dir).ok();
 }

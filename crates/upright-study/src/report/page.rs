@@ -3,6 +3,7 @@
 
 use super::html::escape;
 use super::palette::style;
+use super::parts::{FAR_OPACITY, HATCH_M, TINT_OPACITY};
 use super::plot::Plot;
 use super::plots::Section;
 use super::result::ReportResult;
@@ -62,8 +63,7 @@ fn figure_data(r: &ReportResult, k: usize) -> Value {
         "points": f.points.iter().map(|frame| {
             frame.iter().flat_map(|p| [mm(p[0]), mm(p[1])]).collect::<Vec<_>>()
         }).collect::<Vec<_>>(),
-        "segments": f.segments,
-        "layers": f.layers,
+        "pieces": f.pieces.iter().map(|p| p.to_json()).collect::<Vec<_>>(),
         "circles": f.circles.iter().map(|(i, rad)| json!([i, rad])).collect::<Vec<_>>(),
         "groups": f.force_groups,
         "arrows": f.arrows.iter().map(|frame| {
@@ -72,7 +72,13 @@ fn figure_data(r: &ReportResult, k: usize) -> Value {
                 None => Value::Null,
             }).collect::<Vec<_>>()
         }).collect::<Vec<_>>(),
-        "scenery": f.scenery.iter().map(|l| json!([mm(l.from[0]), mm(l.from[1]), mm(l.to[0]), mm(l.to[1])])).collect::<Vec<_>>(),
+        "scenery": f.scenery.iter().map(|l| json!({
+            "name": l.name,
+            "line": [mm(l.from[0]), mm(l.from[1]), mm(l.to[0]), mm(l.to[1])],
+        })).collect::<Vec<_>>(),
+        "scenery_shapes": f.scenery_shapes.iter().map(|sh| {
+            sh.points.iter().flat_map(|q| [mm(q[0]), mm(q[1])]).collect::<Vec<_>>()
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -162,6 +168,11 @@ pub fn page(
         .collect();
     let data = json!({
         "arrow_metres_per_bw": ARROW_METRES_PER_BW,
+        "look": {
+            "far_opacity": FAR_OPACITY,
+            "tint_opacity": TINT_OPACITY,
+            "hatch_m": HATCH_M,
+        },
         "results": results.iter().enumerate().map(|(k, r)| figure_data(r, k)).collect::<Vec<_>>(),
         "plots": plots,
     });
@@ -226,9 +237,10 @@ fn motion_part(s: &mut String, results: &[ReportResult], validations: &[(String,
          <div class=\"controls\"><button id=\"play\" type=\"button\">Play</button>\
          <input id=\"slider\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\" aria-label=\"time\">\
          <span id=\"time\">0.000 s</span></div></div><div>{legend}\
-         <p class=\"meta\">Segments join the joint centres; circles are the contact spheres; \
-         red arrows are the contact forces on each foot and the seat ({a} m per body \
-         weight). {far}</p></div></div>",
+         <p class=\"meta\">The figure is drawn from the joint centres and the contact \
+         spheres (thin circles): pelvis, trunk and head, thighs, shanks, and feet along \
+         their soles; a prosthesis (socket, pylon, foot) is hatched. Red arrows are the \
+         contact forces on each foot and the seat ({a} m per body weight). {far}</p></div></div>",
         w = vb[2] * px_per_m,
         h = vb[3] * px_per_m,
         x = vb[0],

@@ -1,4 +1,4 @@
-// upright report: stick-figure animation, plot read-out on hover, and a cursor in every
+// upright report: figure animation, plot read-out on hover, and a cursor in every
 // plot at the animation's time. Data come from the JSON block #report-data.
 (function () {
   "use strict";
@@ -6,7 +6,7 @@
   var NS = "http://www.w3.org/2000/svg";
   if (document.getElementById("stage")) animation();
 
-  // The stick figure: play, pause, slider, and the cursor in the motion plots.
+  // The figure: play, pause, slider, and the cursor in the motion plots.
   function animation() {
     var stage = document.getElementById("stage");
     var slider = document.getElementById("slider");
@@ -24,24 +24,54 @@
       return e;
     }
 
-    // Build the figure of every result: scenery once, then segments, spheres and arrows.
+    // Build the figure of every result: scenery once, then its pieces (lines, outlines
+    // and discs, far leg first), contact spheres and arrows.
     var world = document.getElementById("world");
+    var look = data.look;
+    var defs = el("defs", {}, document.getElementById("stage"));
+    // A hatch in the figure's colour on white, for the prosthesis.
+    function hatch(id, colour) {
+      var h = look.hatch_m;
+      var p = el("pattern", { id: id, patternUnits: "userSpaceOnUse", width: h, height: h,
+                              patternTransform: "rotate(45)" }, defs);
+      el("rect", { width: h, height: h, fill: "#ffffff" }, p);
+      el("line", { x1: 0, y1: 0, x2: 0, y2: h, stroke: colour, "stroke-width": 0.4 * h }, p);
+      return "url(#" + id + ")";
+    }
     var drawn = data.results.map(function (r, k) {
       var g = el("g", { "class": "figure", opacity: k === 0 ? "1" : "0.75" }, world);
       if (k === 0) {
+        r.scenery_shapes.forEach(function (s) {
+          el("polygon", { points: s.join(" "), fill: "#d9d9d9", stroke: "#666",
+                          "stroke-width": 0.008, "stroke-linejoin": "round" }, g);
+        });
         r.scenery.forEach(function (s) {
-          el("line", { x1: s[0], y1: s[1], x2: s[2], y2: s[3], stroke: "#555",
+          var l = s.line;
+          el("line", { x1: l[0], y1: l[1], x2: l[2], y2: l[3],
+                       stroke: s.name === "chair leg" ? "#999" : "#555",
                        "stroke-width": 0.012 }, g);
         });
       }
-      var segs = r.segments.map(function (s, i) {
-        var far = r.layers[i] >= 2;
-        return el("line", { "class": "segment", stroke: r.colour, "stroke-width": far ? 0.014 : 0.02,
-                            "stroke-opacity": far ? 0.4 : 1, "stroke-linecap": "round",
-                            "stroke-dasharray": r.dash_m }, g);
+      var hatched = hatch("hatch-" + k, r.colour);
+      var pieces = r.pieces.map(function (p) {
+        var attrs = { stroke: r.colour, "stroke-width": p.w, "stroke-linecap": "round",
+                      "stroke-linejoin": "round", "stroke-dasharray": r.dash_m,
+                      opacity: p.far ? look.far_opacity : 1, "data-part": p.part };
+        if (p.fill === "tint") {
+          attrs.fill = r.colour; attrs["fill-opacity"] = look.tint_opacity;
+        } else if (p.fill === "hatch") {
+          attrs.fill = hatched;
+        } else {
+          attrs.fill = "none";
+        }
+        if (p.line) { attrs["class"] = "segment"; return el("line", attrs, g); }
+        if (p.polygon) return el("polygon", attrs, g);
+        attrs.r = p.disc[1];
+        return el("circle", attrs, g);
       });
       var circles = r.circles.map(function (c) {
-        return el("circle", { r: c[1], fill: "none", stroke: r.colour, "stroke-width": 0.006 }, g);
+        return el("circle", { r: c[1], fill: "none", stroke: r.colour, "stroke-width": 0.004,
+                              "stroke-opacity": 0.45 }, g);
       });
       var arrows = r.groups.map(function () {
         var a = el("g", { "class": "arrow" }, g);
@@ -49,7 +79,7 @@
         var head = el("polygon", { fill: "#b00020" }, a);
         return { g: a, shaft: shaft, head: head };
       });
-      return { r: r, segs: segs, circles: circles, arrows: arrows };
+      return { r: r, pieces: pieces, circles: circles, arrows: arrows };
     });
 
     function frameAt(times, t) {
@@ -70,10 +100,18 @@
         var r = d.r, fr = frameAt(r.times, t);
         var A = r.points[fr[0]], B = r.points[fr[1]], f = fr[2];
         function pt(i) { return [lerp(A[2 * i], B[2 * i], f), lerp(A[2 * i + 1], B[2 * i + 1], f)]; }
-        r.segments.forEach(function (s, i) {
-          var p = pt(s[0]), q = pt(s[1]);
-          d.segs[i].setAttribute("x1", p[0]); d.segs[i].setAttribute("y1", p[1]);
-          d.segs[i].setAttribute("x2", q[0]); d.segs[i].setAttribute("y2", q[1]);
+        r.pieces.forEach(function (p, i) {
+          var e = d.pieces[i];
+          if (p.line) {
+            var a = pt(p.line[0]), b = pt(p.line[1]);
+            e.setAttribute("x1", a[0]); e.setAttribute("y1", a[1]);
+            e.setAttribute("x2", b[0]); e.setAttribute("y2", b[1]);
+          } else if (p.polygon) {
+            e.setAttribute("points", p.polygon.map(function (j) { return pt(j).join(","); }).join(" "));
+          } else {
+            var c = pt(p.disc[0]);
+            e.setAttribute("cx", c[0]); e.setAttribute("cy", c[1]);
+          }
         });
         r.circles.forEach(function (c, i) {
           var p = pt(c[0]);
