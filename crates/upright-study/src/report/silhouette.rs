@@ -473,3 +473,29 @@ pub fn convex_hull(pts: &[[f64; 2]]) -> Vec<usize> {
     hull.extend(half(&mut idx.iter().rev().copied()));
     hull
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_hull_goes_round_counter_clockwise_without_inner_or_repeated_points() {
+        let pts = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [0.5, 0.5],
+            [1.0, 1.0],
+            [1.0, 1.0 + 1e-6],
+            [0.0, 1.0],
+            [0.5, 0.0],
+        ];
+        assert_eq!(convex_hull(&pts), [0, 1, 3, 5]);
+        assert_eq!(convex_hull(&pts[..2]), [0, 1]);
+    }
+
+    #[test]
+    fn the_stature_follows_the_legs_by_drillis_and_contini() {
+        // A leg (hip to ankle) of 0.491 H.
+        assert!((stature(0.491 * 1.8) - 1.8).abs() < 1e-12);
+    }
+}
