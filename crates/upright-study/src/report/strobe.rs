@@ -190,10 +190,7 @@ pub fn strobe_svg(r: &ReportResult, percents: &[f64]) -> String {
                 if leg { "#999" } else { "#666" }
             );
         }
-        let hatch = format!("url(#{HATCH_ID})");
-        for p in &f.pieces {
-            piece(&mut s, p, &pts, |x| px(k, x), py, "#000", &hatch);
-        }
+        // The contact spheres under the figure, so that they do not hide its outlines.
         for &(i, radius) in &f.circles {
             let _ = write!(
                 s,
@@ -202,6 +199,10 @@ pub fn strobe_svg(r: &ReportResult, percents: &[f64]) -> String {
                 num(py(pts[i][1])),
                 num(radius * SCALE)
             );
+        }
+        let hatch = format!("url(#{HATCH_ID})");
+        for p in &f.pieces {
+            piece(&mut s, p, &pts, |x| px(k, x), py, "#000", &hatch);
         }
         for a in f.arrows[sample].iter().flatten() {
             let (x, y) = (a.at[0], a.at[1]);

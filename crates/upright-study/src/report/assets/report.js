@@ -24,8 +24,8 @@
       return e;
     }
 
-    // Build the figure of every result: scenery once, then its pieces (lines, outlines
-    // and discs, far leg first), contact spheres and arrows.
+    // Build the figure of every result: scenery once, then the contact spheres, the
+    // pieces (lines, outlines and discs, far leg first) and the arrows.
     var world = document.getElementById("world");
     var look = data.look;
     var defs = el("defs", {}, document.getElementById("stage"));
@@ -52,6 +52,11 @@
                        "stroke-width": 0.012 }, g);
         });
       }
+      // The contact spheres first, under the figure's outlines.
+      var circles = r.circles.map(function (c) {
+        return el("circle", { r: c[1], fill: "none", stroke: r.colour, "stroke-width": 0.004,
+                              "stroke-opacity": 0.45 }, g);
+      });
       var hatched = hatch("hatch-" + k, r.colour);
       var pieces = r.pieces.map(function (p) {
         var attrs = { stroke: r.colour, "stroke-width": p.w, "stroke-linecap": "round",
@@ -68,10 +73,6 @@
         if (p.polygon) return el("polygon", attrs, g);
         attrs.r = p.disc[1];
         return el("circle", attrs, g);
-      });
-      var circles = r.circles.map(function (c) {
-        return el("circle", { r: c[1], fill: "none", stroke: r.colour, "stroke-width": 0.004,
-                              "stroke-opacity": 0.45 }, g);
       });
       var arrows = r.groups.map(function () {
         var a = el("g", { "class": "arrow" }, g);
