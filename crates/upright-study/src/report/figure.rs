@@ -38,12 +38,6 @@ pub struct StickFigure {
     pub points: Vec<Vec<[f64; 2]>>,
     /// What is drawn, in drawing order (the far leg first, the near leg last).
     pub pieces: Vec<Piece>,
-    /// The pieces' straight lines as pairs of point indices (for readers that draw lines
-    /// only).
-    pub segments: Vec<[usize; 2]>,
-    /// Per segment: 0 for the trunk, `k + 1` for a segment of side `k`'s leg (so that the
-    /// far leg can be drawn lighter where the legs overlap in the sagittal view).
-    pub layers: Vec<usize>,
     /// Contact spheres: point index and radius (m).
     pub circles: Vec<(usize, f64)>,
     /// Labels of the force groups (feet, then `seat`).
@@ -160,13 +154,6 @@ impl StickFigure {
             .map(|c| c.half_space)
             .collect();
         let (scenery, scenery_shapes) = scenery(model, &seat_planes, &layout);
-        let (mut segments, mut layers) = (Vec::new(), Vec::new());
-        for p in &pieces {
-            if let Shape::Line(s) = p.shape {
-                segments.push(s);
-                layers.push(p.layer);
-            }
-        }
         let mut prosthetic_sides: Vec<usize> = pieces
             .iter()
             .filter(|p| p.part.is_prosthetic() && p.layer >= 1)
@@ -177,8 +164,6 @@ impl StickFigure {
             times: traj.times.clone(),
             points,
             pieces,
-            segments,
-            layers,
             circles,
             force_groups,
             arrows,

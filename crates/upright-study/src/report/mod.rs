@@ -1,5 +1,5 @@
 //! `upright report`: one self-contained HTML page of one or several result folders (a
-//! sweep): a stick-figure animation, plots over normalised time, the run's outcome, the
+//! sweep): an animation of the figure, plots over normalised time, the run's outcome, the
 //! peaks table and, given experimental data, validation figures and mean ± 2 SD bands.
 //!
 //! - [`result`]: a result folder as the report reads it; [`figure`]: its figure, drawn

@@ -1,5 +1,5 @@
 //! A result folder as the report reads it: `summary.json`, `timeseries.csv`, and
-//! `solution.sto` drawn as a stick figure on the model the summary names.
+//! `solution.sto` drawn as a figure on the model the summary names.
 
 use super::figure::StickFigure;
 use crate::analysis::MotionWindow;
@@ -28,7 +28,7 @@ pub struct ReportResult {
     pub sides: Vec<Side>,
     /// The model file drawn.
     pub model_file: PathBuf,
-    /// The stick figure.
+    /// The figure.
     pub figure: StickFigure,
 }
 
