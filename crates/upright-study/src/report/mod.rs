@@ -1,23 +1,34 @@
 //! `upright report`: one self-contained HTML page of one or several result folders (a
-//! sweep): a stick-figure animation, plots over normalised time, the run's outcome, the
+//! sweep): an animation of the figure, plots over normalised time, the run's outcome, the
 //! peaks table and, given experimental data, validation figures and mean ± 2 SD bands.
 //!
-//! - [`result`]: a result folder as the report reads it; [`figure`]: its stick figure.
+//! - [`result`]: a result folder as the report reads it; [`figure`]: its figure, drawn
+//!   as a body: [`anatomy`] finds pelvis, trunk and legs, [`prosthesis`] the prosthetic
+//!   bodies, [`silhouette`] shapes them into [`parts`] on [`anchor`] points, [`scenery`]
+//!   adds floor and seat.
 //! - [`plots`]: which plots; [`plot`]: one plot as SVG; [`palette`]: line styles.
 //! - [`tables`]: outcome, failures, peaks, validation; [`plausibility`]: the motion
 //!   against published bands; [`page`]: the page.
 
+pub mod anatomy;
+pub mod anchor;
 pub mod figure;
 mod html;
 pub mod ioc;
 pub mod page;
 pub mod palette;
+pub mod parts;
 pub mod plausibility;
 pub mod plot;
 pub mod plots;
+pub mod prosthesis;
 pub mod result;
+pub mod scenery;
+pub mod silhouette;
 pub mod strobe;
 pub mod tables;
+#[cfg(test)]
+pub(crate) mod test_models;
 
 pub use ioc::{is_ioc_dir, IocResult};
 pub use plot::Plot;
