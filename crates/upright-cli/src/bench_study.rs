@@ -38,7 +38,25 @@ pub fn solves(
         let begin = Instant::now();
         let p = prepare(study, &[])?;
         let setup = begin.elapsed().as_secs_f64();
-        let s = p.solve(None, None)?;
+        let s = if p.study.search.is_search() {
+            let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let (s, search) = upright_study::search::search(&p, jobs, &|_, _, _| {})?;
+            let coarse: usize = search
+                .starts
+                .iter()
+                .filter_map(|r| r.coarse_iterations)
+                .sum();
+            if coarse > 0 || search.starts.len() > 1 {
+                println!(
+                    "(search: {} start(s), kept start {}; {coarse} coarse-mesh iterations before)",
+                    search.starts.len(),
+                    search.best
+                );
+            }
+            s
+        } else {
+            p.solve(None, None)?
+        };
         let total = begin.elapsed().as_secs_f64();
         let versus = reference.map_or(String::new(), |m| {
             format!(" {:+.2} % |", 100.0 * (s.objective / m - 1.0))

@@ -186,13 +186,18 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         prepared.settings.max_wall_seconds,
         args.quiet,
     );
-    let (solution, search) = if prepared.study.search.starts > 1 {
+    let (solution, search) = if prepared.study.search.is_search() {
         let starts = prepared.study.search.starts;
         let jobs = args
             .jobs
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
         if !args.quiet {
-            eprintln!("searching from {starts} starts on {jobs} threads");
+            let coarse = if prepared.study.search.coarse_first {
+                ", each on half the mesh first"
+            } else {
+                ""
+            };
+            eprintln!("searching from {starts} start(s) on {jobs} threads{coarse}");
         }
         let quiet = args.quiet;
         let done = move |r: &upright_study::output::StartRecord, count: usize, elapsed: f64| {
@@ -220,11 +225,13 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         );
         for r in &search.starts {
             println!(
-                "  start {:>2} {:<14} {:<22} {:>4} its  objective {:.6}  optimum {}",
+                "  start {:>2} {:<14} {:<22} {:>4} its{}  objective {:.6}  optimum {}",
                 r.index,
                 r.strategy,
                 r.status.to_string(),
                 r.iterations,
+                r.coarse_iterations
+                    .map_or(String::new(), |c| format!(" (+{c} coarse)")),
                 r.objective,
                 r.optimum.map_or("-".to_string(), |o| o.to_string())
             );

@@ -30,10 +30,11 @@ pub struct SweepArgs {
     /// Members solved at once (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// After the sweep, solve every member again from its two nearest members' solutions
-    /// and keep any lower objective (for studies with several local optima).
-    #[arg(long)]
-    pub polish: bool,
+    /// Polishing rounds after the members are solved (default 2): each member solved
+    /// again from its two nearest members' solutions of the previous round, the lowest
+    /// objective kept; rounds stop early when one improves nothing. 0 turns it off.
+    #[arg(long, default_value_t = 2)]
+    pub polish_rounds: usize,
     /// Mesh intervals, overriding the study's.
     #[arg(long)]
     pub intervals: Option<usize>,
@@ -104,10 +105,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
             SweepEvent::Skipped { index } => {
                 eprintln!("[{t:7.1} s] {}: finished by an earlier run, skipped", names[*index])
             }
-            SweepEvent::Started { index, warm_from } => eprintln!(
-                "[{t:7.1} s] {}: started{}",
-                names[*index],
-                warm_from.map_or(" from the first guess".into(), |f| format!(", warm from {}", names[f]))
+            SweepEvent::Started { index } => eprintln!(
+                "[{t:7.1} s] {}: started from its own starts",
+                names[*index]
             ),
             SweepEvent::Iteration {
                 index,
@@ -145,8 +145,15 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
         }
     };
     let mut results = run_sweep(&study, &members, &args.out, jobs, &report)?;
-    if args.polish {
-        let n = polish_sweep(&study, &members, &args.out, &report)?;
+    if args.polish_rounds > 0 {
+        let n = polish_sweep(
+            &study,
+            &members,
+            &args.out,
+            jobs,
+            args.polish_rounds,
+            &report,
+        )?;
         if !quiet {
             eprintln!("polish: {n} member solutions improved");
         }

@@ -212,13 +212,13 @@ fn a_sweep_restarted_after_losing_a_member_skips_the_finished_one() {
         "{err}"
     );
     assert!(
-        err.contains("prosthesis.stiffness=600: started, warm from prosthesis.stiffness=400"),
+        err.contains("prosthesis.stiffness=600: started from its own starts"),
         "{err}"
     );
     assert_eq!(
-        json(&out.join("prosthesis.stiffness=400/summary.json")),
-        first,
-        "the finished member is untouched"
+        json(&out.join("prosthesis.stiffness=400/summary.json"))["objective"],
+        first["objective"],
+        "the finished member ends where it did"
     );
     let second = json(&out.join("prosthesis.stiffness=600/summary.json"));
     assert_eq!(second["parameters"]["prosthesis.stiffness"], 600.0);
@@ -232,21 +232,27 @@ fn a_sweep_restarted_after_losing_a_member_skips_the_finished_one() {
         lines[0]
     );
     assert!(lines[2].starts_with("600,optimal"), "{}", lines[2]);
-    // A polishing pass solves each member again from the other's solution and keeps only
-    // a lower objective.
-    let mut p = a.clone();
-    p.push("--polish".into());
-    let o = upright(&p.iter().map(String::as_str).collect::<Vec<_>>());
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    // Polishing (on by default) solved each member again from the other's solution.
     assert!(
         err.contains("prosthesis.stiffness=400: from prosthesis.stiffness=600: objective"),
         "{err}"
     );
     assert!(err.contains("member solutions improved"), "{err}");
-    let after = json(&out.join("prosthesis.stiffness=400/summary.json"));
-    assert!(after["objective"].as_f64().unwrap() <= first["objective"].as_f64().unwrap());
+    // The same sweep with one job gives the same objectives to the last digit.
+    let one = temp("sweep-one-job");
+    let mut b = args(&one);
+    let j = b.iter().position(|x| x == "--jobs").unwrap();
+    b[j + 1] = "1".into();
+    let o = upright(&b.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for m in ["prosthesis.stiffness=400", "prosthesis.stiffness=600"] {
+        let two = json(&out.join(m).join("summary.json"));
+        let single = json(&one.join(m).join("summary.json"));
+        assert_eq!(two["objective"], single["objective"], "{m}");
+        assert_eq!(two["origin"], single["origin"], "{m}");
+    }
     std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&one).ok();
 }
 
 #[test]

@@ -7,7 +7,7 @@
 //! best is chosen by objective with ties broken by start index.
 
 use crate::output::{SearchSummary, StartRecord};
-use crate::prepare::Prepared;
+use crate::prepare::{prepare, Prepared};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -80,6 +80,36 @@ pub fn start_guess(prepared: &Prepared, k: usize) -> Trajectory {
     }
 }
 
+/// The problem of `prepared` on half its mesh intervals (at least 5).
+fn coarse_problem(prepared: &Prepared) -> Result<Prepared, String> {
+    let mut study = prepared.study.clone();
+    let mesh = study
+        .mesh
+        .as_mut()
+        .ok_or("search.coarse_first needs a [mesh] section")?;
+    mesh.intervals = (mesh.intervals / 2).max(5);
+    prepare(&study, &[])
+}
+
+/// Start `k`: on the coarse problem first when there is one, then on `prepared`'s mesh
+/// from that solution; the solution and the coarse solve's iterations.
+fn solve_start(
+    prepared: &Prepared,
+    coarse: Option<&Prepared>,
+    k: usize,
+) -> Result<(Solution, Option<usize>), String> {
+    match coarse {
+        None => prepared
+            .solve_guess(&start_guess(prepared, k), None)
+            .map(|s| (s, None)),
+        Some(c) => {
+            let first = c.solve_guess(&start_guess(c, k), None)?;
+            let s = prepared.solve(Some(first.reached()), None)?;
+            Ok((s, Some(first.iterations)))
+        }
+    }
+}
+
 /// Whether converged solutions `a` and `b` are the same optimum.
 fn same_optimum(a: &Solution, b: &Solution, ndof: usize) -> bool {
     let scale = a.objective.abs().max(b.objective.abs()).max(1.0);
@@ -107,10 +137,14 @@ pub fn search(
 ) -> Result<(Solution, SearchSummary), String> {
     let n = prepared.study.search.starts;
     let begin = Instant::now();
+    let coarse = match prepared.study.search.coarse_first {
+        true => Some(coarse_problem(prepared)?),
+        false => None,
+    };
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<(Solution, f64), String>>>> =
-        Mutex::new((0..n).map(|_| None).collect());
+    type Outcome = Result<(Solution, Option<usize>, f64), String>;
+    let results: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..n).map(|_| None).collect());
     std::thread::scope(|scope| {
         for _ in 0..jobs.clamp(1, n) {
             scope.spawn(|| loop {
@@ -119,15 +153,14 @@ pub fn search(
                     break;
                 }
                 let t0 = Instant::now();
-                let guess = start_guess(prepared, k);
-                let r = prepared
-                    .solve_guess(&guess, None)
-                    .map(|s| (s, t0.elapsed().as_secs_f64()));
-                let record = r.as_ref().ok().map(|(s, secs)| StartRecord {
+                let r = solve_start(prepared, coarse.as_ref(), k)
+                    .map(|(s, c)| (s, c, t0.elapsed().as_secs_f64()));
+                let record = r.as_ref().ok().map(|(s, c, secs)| StartRecord {
                     index: k,
                     strategy: prepared.study.search.strategy(k).to_string(),
                     status: s.status,
                     iterations: s.iterations,
+                    coarse_iterations: *c,
                     objective: s.objective,
                     seconds: *secs,
                     optimum: None,
@@ -146,10 +179,14 @@ pub fn search(
         .into_inner()
         .map_err(|_| "a search thread panicked".to_string())?;
     let mut solved: Vec<(usize, Solution, f64)> = Vec::new();
+    let mut coarse_its: Vec<Option<usize>> = vec![None; n];
     let mut errors = Vec::new();
     for (k, r) in all.into_iter().enumerate() {
         match r {
-            Some(Ok((s, secs))) => solved.push((k, s, secs)),
+            Some(Ok((s, c, secs))) => {
+                coarse_its[k] = c;
+                solved.push((k, s, secs));
+            }
             Some(Err(e)) => errors.push(format!("start {k}: {e}")),
             None => errors.push(format!("start {k}: not run")),
         }
@@ -171,6 +208,7 @@ pub fn search(
             strategy: prepared.study.search.strategy(*k).to_string(),
             status: s.status,
             iterations: s.iterations,
+            coarse_iterations: coarse_its[*k],
             objective: s.objective,
             seconds: *secs,
             optimum,
@@ -183,6 +221,13 @@ pub fn search(
         .min_by(|a, b| a.1.objective.total_cmp(&b.1.objective).then(a.0.cmp(&b.0)))
         .map(|(k, _, _)| *k)
         .unwrap_or(solved[0].0);
+    // Within the best start's optimum, the earliest start is kept (the same optimum to
+    // the tolerances, reached first in start order).
+    let best = records
+        .iter()
+        .find(|r| r.index == best)
+        .and_then(|r| r.optimum)
+        .unwrap_or(best);
     let mut optima: Vec<usize> = records.iter().filter_map(|r| r.optimum).collect();
     optima.sort_unstable();
     optima.dedup();

@@ -1,22 +1,27 @@
-//! Running every member of a sweep: each in its own folder, warm-started from the nearest
-//! member already solved, several at once, resumable.
+//! Running every member of a sweep: each in its own folder, several at once, resumable,
+//! with a result that depends on the study file alone.
 //!
-//! Members are picked so that warm starts are short: while nothing is solved, the next
-//! member is the one farthest from every member started (the first member first); after
-//! that, the unstarted member nearest to a solved one, warm-started from its trajectory
-//! (primal only: starting ripopt from the neighbour's multipliers as well took over
-//! two minutes on a member that converges in 50 iterations from the trajectory alone;
-//! members solved by an earlier run are read from their `solution.sto`). A member whose folder already has `summary.json` is finished and is
-//! not run again, so a sweep killed half-way loses nothing when restarted.
+//! First every member is solved from its own starts (the study's first guess, or its
+//! `[search]`), independently of the others, so the order in which members finish (the
+//! number of jobs) changes nothing. Then polishing rounds: in each round every member is
+//! solved again from the solutions its two nearest members had at the end of the previous
+//! round (in later rounds only those that changed), and the lowest converged objective is
+//! kept (ties to the nearer member). A round
+//! reads only the previous round's files and writes its candidates aside, committing them
+//! when the whole round is done, so a round's result does not depend on scheduling either;
+//! `polish.json` records the rounds done. A member whose folder already has
+//! `summary.json` is finished and is not run again, and a killed sweep restarted with the
+//! same file reaches the same numbers.
 
 use crate::output::Summary;
 use crate::prepare::prepare;
 use crate::results::write_results;
 use crate::study::Study;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::Instant;
-use upright_ocp::{SolveStatus, Trajectory};
+use upright_ocp::SolveStatus;
 
 /// One member: its parameter values (name, SI value).
 pub type Member = Vec<(String, f64)>;
@@ -47,12 +52,10 @@ pub enum SweepEvent {
         /// Member index.
         index: usize,
     },
-    /// A member started; `warm_from` names the member it starts from.
+    /// A member started from its own starts.
     Started {
         /// Member index.
         index: usize,
-        /// The solved member it is warm-started from.
-        warm_from: Option<usize>,
     },
     /// A member's solver is at this iteration (reported every few seconds).
     Iteration {
@@ -108,15 +111,6 @@ pub struct MemberResult {
     pub summary: Summary,
 }
 
-struct State {
-    started: Vec<bool>,
-    /// Per member: its trajectory once solved (the warm start of its neighbours).
-    solved: Vec<Option<Arc<Trajectory>>>,
-    done: usize,
-    member_seconds: Vec<f64>,
-    error: Option<String>,
-}
-
 /// Distance between two members, each parameter scaled by the spread of its values.
 fn distance(members: &[Member], a: usize, b: usize) -> f64 {
     let mut d = 0.0;
@@ -131,49 +125,6 @@ fn distance(members: &[Member], a: usize, b: usize) -> f64 {
         d += ((va - vb) / span).powi(2);
     }
     d.sqrt()
-}
-
-/// The next member to start and the solved member to warm-start it from.
-fn pick(state: &State, members: &[Member]) -> Option<(usize, Option<usize>)> {
-    let unstarted: Vec<usize> = (0..members.len()).filter(|&i| !state.started[i]).collect();
-    if unstarted.is_empty() {
-        return None;
-    }
-    let solved: Vec<usize> = (0..members.len())
-        .filter(|&i| state.solved[i].is_some())
-        .collect();
-    if !solved.is_empty() {
-        let mut best = (f64::INFINITY, unstarted[0], solved[0]);
-        for &u in &unstarted {
-            for &s in &solved {
-                let d = distance(members, u, s);
-                if d < best.0 {
-                    best = (d, u, s);
-                }
-            }
-        }
-        return Some((best.1, Some(best.2)));
-    }
-    let started: Vec<usize> = (0..members.len()).filter(|&i| state.started[i]).collect();
-    if started.is_empty() {
-        return Some((unstarted[0], None));
-    }
-    let far = unstarted
-        .iter()
-        .copied()
-        .max_by(|&a, &b| {
-            let da = started
-                .iter()
-                .map(|&s| distance(members, a, s))
-                .fold(f64::INFINITY, f64::min);
-            let db = started
-                .iter()
-                .map(|&s| distance(members, b, s))
-                .fold(f64::INFINITY, f64::min);
-            da.total_cmp(&db)
-        })
-        .unwrap_or(unstarted[0]);
-    Some((far, None))
 }
 
 /// A progress callback that reports member `index`'s iterations every five seconds.
@@ -213,8 +164,21 @@ pub fn read_results(members: &[Member], out: &Path) -> Result<Vec<MemberResult>,
         .collect()
 }
 
-/// Runs every member of `members` on `study` into `out/<member_dir>/`, `jobs` at a time.
-/// Returns the results in member order.
+/// Solves `p` from its own starts: the study's search when it has one, else its first
+/// guess.
+fn solve_own(
+    p: &crate::prepare::Prepared,
+    progress: &mut dyn FnMut(&upright_ocp::Iteration) -> bool,
+) -> Result<upright_ocp::Solution, String> {
+    if p.study.search.is_search() {
+        crate::search::search(p, 1, &|_, _, _| {}).map(|(s, _)| s)
+    } else {
+        p.solve(None, Some(progress))
+    }
+}
+
+/// Runs every member of `members` on `study` into `out/<member_dir>/`, `jobs` at a time,
+/// each from its own starts. Returns the results in member order.
 pub fn run_sweep(
     study: &Study,
     members: &[Member],
@@ -228,51 +192,33 @@ pub fn run_sweep(
         prepare_check(study, m)?;
     }
     let n = members.len();
-    let mut state = State {
-        started: vec![false; n],
-        solved: (0..n).map(|_| None).collect(),
-        done: 0,
-        member_seconds: Vec::new(),
-        error: None,
-    };
+    let mut todo = Vec::new();
+    let mut done = 0;
     for (i, m) in members.iter().enumerate() {
-        let dir = out.join(member_dir(m));
-        if dir.join("summary.json").exists() {
-            state.started[i] = true;
-            state.done += 1;
-            if let Ok(p) = prepare(study, m) {
-                if let Ok(t) = p.read_trajectory(&dir.join("solution.sto")) {
-                    state.solved[i] = Some(Arc::new(t));
-                }
-            }
+        if out.join(member_dir(m)).join("summary.json").exists() {
+            done += 1;
             report(&SweepEvent::Skipped { index: i });
+        } else {
+            todo.push(i);
         }
     }
-    let state = Mutex::new(state);
+    if !todo.is_empty() {
+        // Members are (re)solved: polishing starts again from round 0.
+        let _ = std::fs::remove_file(out.join("polish.json"));
+    }
+    let next = AtomicUsize::new(0);
+    let state = Mutex::new((done, Vec::<f64>::new(), None::<String>));
     let worker = || loop {
-        let next = {
-            let mut s = state.lock().unwrap_or_else(|e| e.into_inner());
-            if s.error.is_some() {
-                return;
-            }
-            match pick(&s, members) {
-                None => return,
-                Some((i, from)) => {
-                    s.started[i] = true;
-                    let warm = from.and_then(|f| s.solved[f].clone().map(|w| (f, w)));
-                    Some((i, warm))
-                }
-            }
-        };
-        let Some((i, warm)) = next else { return };
-        report(&SweepEvent::Started {
-            index: i,
-            warm_from: warm.as_ref().map(|(f, _)| *f),
-        });
+        let k = next.fetch_add(1, Ordering::SeqCst);
+        let Some(&i) = todo.get(k) else { return };
+        if state.lock().map(|s| s.2.is_some()).unwrap_or(true) {
+            return;
+        }
+        report(&SweepEvent::Started { index: i });
         let t = Instant::now();
         let mut progress = member_progress(i, report);
         let result = prepare(study, &members[i]).and_then(|p| {
-            let sol = p.solve(warm.as_ref().map(|(_, w)| w.as_ref()), Some(&mut progress))?;
+            let sol = solve_own(&p, &mut progress)?;
             write_results(&out.join(member_dir(&members[i])), &p, &sol)?;
             Ok(sol)
         });
@@ -280,33 +226,30 @@ pub fn run_sweep(
         let mut s = state.lock().unwrap_or_else(|e| e.into_inner());
         match result {
             Ok(sol) => {
-                s.done += 1;
-                s.member_seconds.push(seconds);
-                let mean = s.member_seconds.iter().sum::<f64>() / s.member_seconds.len() as f64;
-                let left = (n - s.done) as f64 * mean / jobs.max(1) as f64;
+                s.0 += 1;
+                s.1.push(seconds);
+                let mean = s.1.iter().sum::<f64>() / s.1.len() as f64;
+                let left = (n - s.0) as f64 * mean / jobs.max(1) as f64;
                 report(&SweepEvent::Finished {
                     index: i,
                     status: sol.status,
                     iterations: sol.iterations,
                     seconds,
-                    done: s.done,
+                    done: s.0,
                     total: n,
                     seconds_left: left,
                 });
-                if sol.converged() {
-                    s.solved[i] = Some(Arc::new(sol.reached().clone()));
-                }
             }
-            Err(e) => s.error = Some(format!("member {} ({}): {e}", i, member_dir(&members[i]))),
+            Err(e) => s.2 = Some(format!("member {} ({}): {e}", i, member_dir(&members[i]))),
         }
     };
     std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1).min(n.max(1)) {
+        for _ in 0..jobs.max(1).min(todo.len().max(1)) {
             scope.spawn(worker);
         }
     });
     let state = state.into_inner().unwrap_or_else(|e| e.into_inner());
-    if let Some(e) = state.error {
+    if let Some(e) = state.2 {
         return Err(e);
     }
     read_results(members, out)
@@ -322,52 +265,178 @@ fn prepare_check(study: &Study, member: &Member) -> Result<(), String> {
     s.check_prediction().map(|_| ())
 }
 
-/// A second pass over a finished sweep, for problems with several local optima: each
-/// converged member is solved again from the solutions of its two nearest members, and a
-/// solution that converges to a lower objective replaces the member's files. Returns how
-/// many members improved. Members run one after the other (each solve uses the cores).
+/// The polishing rounds done so far (`polish.json` in the sweep's folder).
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+struct PolishState {
+    /// Rounds committed.
+    rounds: usize,
+    /// Whether the last round improved nothing (no further round can).
+    settled: bool,
+    /// Per member, whether its solution changed in the last round (empty before the
+    /// first round: every solution is new). A later round tries only neighbours that
+    /// changed, since the others were tried already.
+    #[serde(default)]
+    changed: Vec<bool>,
+}
+
+fn read_state(path: &Path) -> PolishState {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or_default()
+}
+
+/// Polishing rounds over a finished sweep, at most `max_rounds` (see the module docs),
+/// `jobs` members at a time; returns how many member solutions improved in this call.
 pub fn polish_sweep(
     study: &Study,
     members: &[Member],
     out: &Path,
+    jobs: usize,
+    max_rounds: usize,
     report: &(dyn Fn(&SweepEvent) + Sync),
 ) -> Result<usize, String> {
     let dirs: Vec<PathBuf> = members.iter().map(|m| out.join(member_dir(m))).collect();
+    let state_path = out.join("polish.json");
+    let mut state = read_state(&state_path);
+    let staging = out.join(".polish");
     let mut improved = 0;
-    for i in 0..members.len() {
-        let p = prepare(study, &members[i])?;
-        let mut best = Summary::read(&dirs[i].join("summary.json")).map_err(|e| e.to_string())?;
-        if !best.converged {
-            continue;
+    while state.rounds < max_rounds && !state.settled {
+        // The previous round's objectives (NaN: not converged).
+        let before: Vec<f64> = dirs
+            .iter()
+            .map(|d| {
+                Summary::read(&d.join("summary.json"))
+                    .map(|s| if s.converged { s.objective } else { f64::NAN })
+                    .map_err(|e| e.to_string())
+            })
+            .collect::<Result<_, _>>()?;
+        let _ = std::fs::remove_dir_all(&staging);
+        let next = AtomicUsize::new(0);
+        let kept: Mutex<Vec<Option<usize>>> = Mutex::new(vec![None; members.len()]);
+        let error: Mutex<Option<String>> = Mutex::new(None);
+        let worker = || loop {
+            let i = next.fetch_add(1, Ordering::SeqCst);
+            if i >= members.len() {
+                return;
+            }
+            let r = polish_member(
+                study,
+                members,
+                &dirs,
+                &before,
+                &state.changed,
+                &staging,
+                i,
+                report,
+            );
+            match r {
+                Ok(k) => {
+                    if let Ok(mut v) = kept.lock() {
+                        v[i] = k;
+                    }
+                }
+                Err(e) => {
+                    if let Ok(mut v) = error.lock() {
+                        v.get_or_insert(e);
+                    }
+                    return;
+                }
+            }
+        };
+        std::thread::scope(|scope| {
+            for _ in 0..jobs.max(1).min(members.len().max(1)) {
+                scope.spawn(worker);
+            }
+        });
+        if let Some(e) = error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(e);
         }
-        let mut near: Vec<usize> = (0..members.len()).filter(|&j| j != i).collect();
-        near.sort_by(|&a, &b| distance(members, i, a).total_cmp(&distance(members, i, b)));
-        for &j in near.iter().take(2) {
-            let Ok(t) = p.read_trajectory(&dirs[j].join("solution.sto")) else {
-                continue;
-            };
-            let mut progress = member_progress(i, report);
-            let sol = p.solve(Some(&t), Some(&mut progress))?;
-            let after = if sol.converged() {
-                sol.objective
-            } else {
-                f64::NAN
-            };
-            let kept = after < best.objective - 1e-9 * best.objective.abs();
-            report(&SweepEvent::Polished {
-                index: i,
-                from: j,
-                before: best.objective,
-                after,
-                kept,
-            });
-            if kept {
-                best = write_results(&dirs[i], &p, &sol)?;
-                improved += 1;
+        let kept = kept.into_inner().unwrap_or_else(|e| e.into_inner());
+        // Commit the round: every improved member's files replace its own.
+        let mut round_improved = 0;
+        for (i, k) in kept.iter().enumerate() {
+            if k.is_some() {
+                let staged = staging.join(member_dir(&members[i]));
+                for f in ["solution.sto", "timeseries.csv", "summary.json"] {
+                    std::fs::rename(staged.join(f), dirs[i].join(f))
+                        .map_err(|e| format!("{}: {e}", dirs[i].join(f).display()))?;
+                }
+                round_improved += 1;
             }
         }
+        let _ = std::fs::remove_dir_all(&staging);
+        improved += round_improved;
+        state.rounds += 1;
+        state.settled = round_improved == 0;
+        state.changed = kept.iter().map(Option::is_some).collect();
+        let text = serde_json::to_string_pretty(&state).map_err(|e| e.to_string())?;
+        std::fs::write(&state_path, text).map_err(|e| format!("{}: {e}", state_path.display()))?;
     }
     Ok(improved)
+}
+
+/// Member `i` solved from its two nearest members' solutions of the previous round
+/// (objectives `before`; only those that `changed` in it, all when it is empty); the
+/// lowest converged objective below its own is written into `staging` and the member it
+/// came from returned.
+#[allow(clippy::too_many_arguments)]
+fn polish_member(
+    study: &Study,
+    members: &[Member],
+    dirs: &[PathBuf],
+    before: &[f64],
+    changed: &[bool],
+    staging: &Path,
+    i: usize,
+    report: &(dyn Fn(&SweepEvent) + Sync),
+) -> Result<Option<usize>, String> {
+    let p = prepare(study, &members[i])?;
+    let mut near: Vec<usize> = (0..members.len()).filter(|&j| j != i).collect();
+    near.sort_by(|&a, &b| {
+        distance(members, i, a)
+            .total_cmp(&distance(members, i, b))
+            .then(a.cmp(&b))
+    });
+    let mut best: Option<(f64, usize, upright_ocp::Solution)> = None;
+    for &j in near.iter().take(2) {
+        if before[j].is_nan() || changed.get(j) == Some(&false) {
+            continue;
+        }
+        let t = p.read_trajectory(&dirs[j].join("solution.sto"))?;
+        let mut progress = member_progress(i, report);
+        let sol = p.solve(Some(&t), Some(&mut progress))?;
+        let after = if sol.converged() {
+            sol.objective
+        } else {
+            f64::NAN
+        };
+        let reference = best.as_ref().map_or(before[i], |b| b.0);
+        let better =
+            after.is_finite() && (reference.is_nan() || after < reference - 1e-9 * reference.abs());
+        report(&SweepEvent::Polished {
+            index: i,
+            from: j,
+            before: before[i],
+            after,
+            kept: better,
+        });
+        if better {
+            best = Some((after, j, sol));
+        }
+    }
+    match best {
+        None => Ok(None),
+        Some((_, j, sol)) => {
+            let dir = staging.join(member_dir(&members[i]));
+            let mut summary = write_results(&dir, &p, &sol)?;
+            summary.origin = Some(format!("polished from {}", member_dir(&members[j])));
+            summary
+                .write(&dir.join("summary.json"))
+                .map_err(|e| e.to_string())?;
+            Ok(Some(j))
+        }
+    }
 }
 
 #[cfg(test)]
@@ -379,49 +448,6 @@ mod tests {
             .iter()
             .map(|&v| vec![("prosthesis.stiffness".to_string(), v)])
             .collect()
-    }
-
-    fn state(n: usize) -> State {
-        State {
-            started: vec![false; n],
-            solved: (0..n).map(|_| None).collect(),
-            done: 0,
-            member_seconds: vec![],
-            error: None,
-        }
-    }
-
-    #[test]
-    fn picks_spread_first_then_nearest_to_solved() {
-        let m = members(&[400.0, 600.0, 800.0, 1000.0]);
-        let mut s = state(4);
-        assert_eq!(
-            pick(&s, &m),
-            Some((0, None)),
-            "the first member first, cold"
-        );
-        s.started[0] = true;
-        assert_eq!(
-            pick(&s, &m),
-            Some((3, None)),
-            "nothing solved: the farthest, cold"
-        );
-        s.started[3] = true;
-        s.solved[3] = Some(Arc::new(Trajectory::default()));
-        assert_eq!(
-            pick(&s, &m),
-            Some((2, Some(3))),
-            "nearest to the solved 1000"
-        );
-        s.started[2] = true;
-        s.solved[0] = Some(Arc::new(Trajectory::default()));
-        assert_eq!(
-            pick(&s, &m),
-            Some((1, Some(0))),
-            "600 is nearer the solved 400 than the solved 1000"
-        );
-        s.started[1] = true;
-        assert_eq!(pick(&s, &m), None);
     }
 
     #[test]

@@ -171,14 +171,14 @@ pub fn sweep_md(title: &str, results: &[MemberResult]) -> String {
     let _ = writeln!(out, "\n## Solves\n");
     let _ = writeln!(
         out,
-        "| member | status | iterations | objective | solve (s) | seat-off (s) |"
+        "| member | status | iterations | objective | solve (s) | seat-off (s) | optimum from |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|");
     for r in results {
         let s = &r.summary;
         let _ = writeln!(
             out,
-            "| {} | {}{} | {} | {:.6} | {:.2} | {} |",
+            "| {} | {}{} | {} | {:.6} | {:.2} | {} | {} |",
             member_label(r),
             s.status,
             if s.converged {
@@ -189,10 +189,66 @@ pub fn sweep_md(title: &str, results: &[MemberResult]) -> String {
             s.iterations,
             s.objective,
             s.solve_seconds,
-            s.seat_off_time.map_or("—".into(), |t| format!("{t:.3}"))
+            s.seat_off_time.map_or("—".into(), |t| format!("{t:.3}")),
+            s.origin.as_deref().unwrap_or("its own starts")
         );
     }
+    let order = feasible_set_order(results);
+    if !order.is_empty() {
+        let _ = writeln!(out, "\n## Feasible sets\n");
+        for line in order {
+            let _ = writeln!(out, "- {line}");
+        }
+    }
     out
+}
+
+/// Whether member `a`'s feasible set contains `b`'s: they differ only in coordinate
+/// bounds (`bounds.<coordinate>.min`/`.max`), each of `a`'s at least as loose.
+fn contains(a: &[(String, f64)], b: &[(String, f64)]) -> bool {
+    a.len() == b.len()
+        && a != b
+        && a.iter().zip(b).all(|((na, va), (nb, vb))| {
+            na == nb
+                && if na.starts_with("bounds.") && na.ends_with(".max") {
+                    va >= vb
+                } else if na.starts_with("bounds.") && na.ends_with(".min") {
+                    va <= vb
+                } else {
+                    va == vb
+                }
+        })
+}
+
+/// For sweeps over coordinate bounds: every pair of converged members where one's
+/// feasible set contains the other's, checked that the looser one costs no more; a line
+/// per pair that breaks it (the looser member stopped in a worse local optimum), or one
+/// line saying the order holds.
+pub fn feasible_set_order(results: &[MemberResult]) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut pairs = 0;
+    for a in results.iter().filter(|r| r.summary.converged) {
+        for b in results.iter().filter(|r| r.summary.converged) {
+            if !contains(&a.member, &b.member) {
+                continue;
+            }
+            pairs += 1;
+            let (ja, jb) = (a.summary.objective, b.summary.objective);
+            if ja > jb + 1e-9 * jb.abs() {
+                lines.push(format!(
+                    "**{}** contains the feasible set of {} but ends costlier ({ja:.6} > {jb:.6}): a worse local optimum",
+                    member_label(a),
+                    member_label(b)
+                ));
+            }
+        }
+    }
+    if pairs > 0 && lines.is_empty() {
+        lines.push(format!(
+            "objectives do not decrease as the bounds tighten ({pairs} nested pairs checked)"
+        ));
+    }
+    lines
 }
 
 #[cfg(test)]
@@ -234,8 +290,41 @@ mod tests {
                 muscles: None,
                 plausibility: None,
                 search: None,
+                origin: None,
             },
         }
+    }
+
+    #[test]
+    fn a_looser_member_that_costs_more_is_reported() {
+        let member = |max: f64, objective: f64| {
+            let mut r = result(400.0, 50.0, 1.0);
+            r.member = vec![("bounds.ankle_angle_l.max".into(), max)];
+            r.summary.objective = objective;
+            r
+        };
+        // 15 deg contains 10 deg contains 5 deg.
+        let ok = vec![
+            member(0.26, 100.0),
+            member(0.17, 110.0),
+            member(0.09, 120.0),
+        ];
+        let lines = feasible_set_order(&ok);
+        assert_eq!(lines.len(), 1);
+        assert!(lines[0].contains("3 nested pairs"), "{lines:?}");
+        let bad = vec![
+            member(0.26, 100.0),
+            member(0.17, 130.0),
+            member(0.09, 120.0),
+        ];
+        let lines = feasible_set_order(&bad);
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert!(
+            lines[0].contains("ends costlier (130.000000 > 120.000000)"),
+            "{lines:?}"
+        );
+        // Other parameters: no nesting, nothing said.
+        assert!(feasible_set_order(&[result(400.0, 1.0, 1.0), result(600.0, 1.0, 1.0)]).is_empty());
     }
 
     #[test]

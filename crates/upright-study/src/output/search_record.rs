@@ -13,8 +13,11 @@ pub struct StartRecord {
     pub strategy: String,
     /// How its solve ended.
     pub status: SolveStatus,
-    /// Solver iterations.
+    /// Solver iterations (on the study's mesh).
     pub iterations: usize,
+    /// Solver iterations on the coarse mesh first (`coarse_first`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coarse_iterations: Option<usize>,
     /// Objective reached.
     pub objective: f64,
     /// Wall-clock time of its solve (s).

@@ -81,6 +81,10 @@ pub struct Summary {
     /// start).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<super::SearchSummary>,
+    /// Where the kept solution came from when not from the member's own starts (a sweep's
+    /// polishing: `polished from <member>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<String>,
 }
 
 /// How a result was made: what `upright report` shows besides the figures, and where it
@@ -158,6 +162,7 @@ impl Summary {
             muscles: None,
             plausibility: None,
             search: None,
+            origin: None,
         }
     }
 
@@ -235,6 +240,7 @@ mod tests {
             muscles: None,
             plausibility: None,
             search: None,
+            origin: None,
             run: Some(RunInfo {
                 study_file: "studies/s.toml".into(),
                 model_file: "/m/model.osim".into(),

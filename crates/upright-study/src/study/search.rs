@@ -8,9 +8,14 @@
 //!   bump `a·r·sin(π t/T)` (`r` uniform in [-1, 1] per start and coordinate from a
 //!   seeded generator, `a` = `perturbation`), which leaves the ends in place.
 //!
-//! Start `k` (from 0) uses strategy `strategies[k mod len]`; a perturbation's numbers
-//! depend on `seed` and `k` alone, so the search is the same on every machine and with
-//! any number of threads.
+//! With `coarse_first = true` every start is first solved on a mesh of half the study's
+//! intervals, and the fine problem starts from that solution (a shorter path to the
+//! optimum from a rough guess; see BENCHMARKS.md).
+//!
+//! Start `k` (from 0) uses `strategies[k]`; starts beyond the list are perturbations
+//! (each other strategy gives one guess only). A perturbation's numbers depend on `seed`
+//! and `k` alone, so the search is the same on every machine and with any number of
+//! threads.
 
 use serde::Deserialize;
 
@@ -24,7 +29,8 @@ pub struct Search {
     /// Number of starts (default 1: the `via` guess alone).
     #[serde(default = "one")]
     pub starts: usize,
-    /// Strategies by name, cycled over the starts (default `["via"]`).
+    /// Strategies by name, one per start; further starts are perturbations (default
+    /// `["via"]`).
     #[serde(default = "via")]
     pub strategies: Vec<String>,
     /// Seed of the perturbations (default 1).
@@ -33,6 +39,9 @@ pub struct Search {
     /// Amplitude of a perturbation (rad; default 0.1).
     #[serde(default = "amplitude")]
     pub perturbation: f64,
+    /// Solve every start on half the mesh intervals first (default false).
+    #[serde(default)]
+    pub coarse_first: bool,
 }
 
 fn one() -> usize {
@@ -58,6 +67,7 @@ impl Default for Search {
             strategies: via(),
             seed: seed(),
             perturbation: amplitude(),
+            coarse_first: false,
         }
     }
 }
@@ -91,9 +101,17 @@ impl Search {
         Ok(())
     }
 
+    /// Whether a prediction goes through the search (several starts or a coarse mesh
+    /// first) rather than one solve from the first guess.
+    pub fn is_search(&self) -> bool {
+        self.starts > 1 || self.coarse_first
+    }
+
     /// The strategy of start `k`.
     pub fn strategy(&self, k: usize) -> &str {
-        &self.strategies[k % self.strategies.len()]
+        self.strategies
+            .get(k)
+            .map_or("perturbation", String::as_str)
     }
 }
 
@@ -102,12 +120,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn strategies_cycle_and_bad_names_are_refused() {
+    fn starts_beyond_the_list_are_perturbations_and_bad_names_are_refused() {
         let s: Search =
             toml::from_str("starts = 4\nstrategies = [\"via\", \"perturbation\"]").unwrap();
         s.check().unwrap();
         let names: Vec<&str> = (0..4).map(|k| s.strategy(k)).collect();
-        assert_eq!(names, ["via", "perturbation", "via", "perturbation"]);
+        assert_eq!(
+            names,
+            ["via", "perturbation", "perturbation", "perturbation"]
+        );
         let bad: Search = toml::from_str("strategies = [\"template\"]").unwrap();
         let e = bad.check().unwrap_err();
         assert!(e.contains("template") && e.contains("interpolation"), "{e}");
