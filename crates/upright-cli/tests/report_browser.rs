@@ -26,7 +26,7 @@ fn the_report_plays_in_headless_chromium_without_errors() {
         "predict",
         &repo("studies/sts_amputee_left.toml"),
         "--intervals",
-        "8",
+        "12",
         "--out",
         result.to_str().unwrap(),
         "--quiet",

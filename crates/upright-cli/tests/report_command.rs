@@ -10,13 +10,13 @@ use std::path::{Path, PathBuf};
 use upright_study::analysis::MotionWindow;
 use upright_study::process::read_table;
 
-/// Predicts the nominal study at 8 intervals into `out` with `set` parameters.
+/// Predicts the nominal study at 12 intervals into `out` with `set` parameters.
 fn predict(out: &Path, set: &str) {
     ok(&upright(&[
         "predict",
         &repo("studies/sts_amputee_left.toml"),
         "--intervals",
-        "8",
+        "12",
         "--set",
         set,
         "--out",

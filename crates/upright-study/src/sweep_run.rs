@@ -443,13 +443,6 @@ fn polish_member(
 mod tests {
     use super::*;
 
-    fn members(values: &[f64]) -> Vec<Member> {
-        values
-            .iter()
-            .map(|&v| vec![("prosthesis.stiffness".to_string(), v)])
-            .collect()
-    }
-
     #[test]
     fn distances_scale_each_parameter_by_its_spread() {
         let m: Vec<Member> = vec![

@@ -141,7 +141,8 @@ fn nominal_amputee_study_on_a_coarse_mesh() {
     }
 
     // Joint moments reported = actuator + passive: the prosthetic ankle is its spring-damper
-    // alone, each actuated joint its actuator's torque.
+    // alone, each actuated joint its actuator's torque plus the joint's passive moment
+    // (Anderson's double exponential, models/README.md, recomputed here from its table).
     let pros = study.prosthesis.as_ref().unwrap();
     for (k, _) in ts["time"].iter().enumerate() {
         let th = ts["ankle_angle_l_deg"][k].to_radians();
@@ -154,7 +155,17 @@ fn nominal_amputee_study_on_a_coarse_mesh() {
         );
         for (a, act) in pm.actuators.iter().enumerate() {
             let coord = &pm.coordinates[act.coordinate].name;
-            let want = traj.controls[k][a] * act.optimal_force;
+            let q = traj.states[k][model.dof_index(coord).unwrap()];
+            let key = coord.trim_end_matches("_l").trim_end_matches("_r");
+            let (k1, k2, k3, k4, th1, th2) = match key {
+                "hip_flexion" => (-2.44, 5.05, 1.51, -21.88, -0.6981, 1.81),
+                "knee_angle" => (-6.09, 33.94, 11.03, -11.33, -2.4, 0.13),
+                "ankle_angle" => (-2.03, 38.11, 0.18, -12.12, -0.74, 0.52),
+                "lumbar" => (-0.35, 30.72, 0.25, -20.36, -0.5235987755982988, 0.17),
+                other => panic!("no passive moment for {other}"),
+            };
+            let passive = k1 * (k2 * (q - th2)).exp() + k3 * (k4 * (q - th1)).exp();
+            let want = traj.controls[k][a] * act.optimal_force + passive;
             let got = ts[&format!("{coord}_moment_Nm")][k];
             assert!(
                 (got - want).abs() < 1e-6 * (1.0 + want.abs()),

@@ -199,7 +199,7 @@ pub trait Formulation: OcpFunctions + Clone + std::fmt::Debug + Send + Sync {
     }
     /// The inverse of [`Formulation::written`]: a trajectory as files give it, in this
     /// problem's variables (what is missing computed from what is there).
-    fn from_written(&self, traj: &Trajectory) -> Trajectory {
+    fn in_own_variables(&self, traj: &Trajectory) -> Trajectory {
         traj.clone()
     }
     /// A short description for progress lines, e.g. `muscle-driven, 9 muscles (9 with
@@ -296,8 +296,8 @@ impl Formulation for AnyFormulation {
         dispatch!(self, f => f.written(traj))
     }
 
-    fn from_written(&self, traj: &Trajectory) -> Trajectory {
-        dispatch!(self, f => f.from_written(traj))
+    fn in_own_variables(&self, traj: &Trajectory) -> Trajectory {
+        dispatch!(self, f => f.in_own_variables(traj))
     }
 
     fn describe(&self) -> String {

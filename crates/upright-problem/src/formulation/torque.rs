@@ -14,7 +14,7 @@
 //! With a `torque-rate` goal the actuators' torques become states (after the speeds) and
 //! their rates of change the first controls (derivative controls, free at midpoints);
 //! [`Formulation::written`] turns such a trajectory back into the usual one (torques as
-//! controls) and [`Formulation::from_written`] the other way.
+//! controls) and [`Formulation::in_own_variables`] the other way.
 //!
 //! Two choices make the problem solvable from a rough first guess (see BENCHMARKS.md):
 //! - Friction uses the smooth minimum ([`FrictionModel::SmoothMin`], ε = 0.05) instead of
@@ -268,7 +268,7 @@ impl Formulation for TorqueDriven {
             states.push(x);
             controls.push(c);
         }
-        self.from_written(&Trajectory {
+        self.in_own_variables(&Trajectory {
             times: times.to_vec(),
             states,
             controls,
@@ -292,7 +292,7 @@ impl Formulation for TorqueDriven {
     }
 
     /// Torques appended to the states, rates by central differences in their place.
-    fn from_written(&self, traj: &Trajectory) -> Trajectory {
+    fn in_own_variables(&self, traj: &Trajectory) -> Trajectory {
         if self.torque_rates.is_none() {
             return traj.clone();
         }

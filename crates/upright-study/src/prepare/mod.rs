@@ -199,7 +199,7 @@ pub fn prepare(study: &Study, parameters: &[(String, f64)]) -> Result<Prepared, 
 fn read_guess(f: &AnyFormulation, path: &Path) -> Result<Trajectory, String> {
     match f {
         AnyFormulation::Torque(t) => crate::output::read_sto(path, t.model())
-            .map(|traj| f.from_written(&traj))
+            .map(|traj| f.in_own_variables(&traj))
             .map_err(|e| e.to_string()),
         AnyFormulation::Muscle(_) => Err(format!(
             "{}: reading a muscle-driven trajectory is not supported yet; accepted: a torque-driven study's solution.sto",
@@ -313,7 +313,7 @@ impl Prepared {
         progress: Option<Progress<'_>>,
     ) -> Result<Solution, String> {
         match start {
-            Some(s) => self.solve_guess(&self.formulation().from_written(s), progress),
+            Some(s) => self.solve_guess(&self.formulation().in_own_variables(s), progress),
             None => self.solve_guess(&self.guess, progress),
         }
     }
