@@ -40,7 +40,8 @@ pub fn solves(
         let setup = begin.elapsed().as_secs_f64();
         let s = if p.study.search.is_search() {
             let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
-            let (s, search) = upright_study::search::search(&p, jobs, &|_, _, _| {})?;
+            let (s, search) =
+                upright_study::search::search(&p, jobs, &|_, _, _| {}, &|_, _, _| {})?;
             let coarse: usize = search
                 .starts
                 .iter()

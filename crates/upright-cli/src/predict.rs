@@ -209,7 +209,27 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
                 );
             }
         };
-        let (s, summary) = upright_study::search::search(&prepared, jobs, &done)?;
+        let max_it = prepared.settings.max_iterations;
+        let last = std::sync::Mutex::new(Instant::now());
+        let begin_search = Instant::now();
+        let each = move |k: usize, mesh: &str, it: &upright_ocp::Iteration| {
+            if quiet {
+                return;
+            }
+            if let Ok(mut l) = last.lock() {
+                if l.elapsed().as_secs_f64() >= 2.0 {
+                    *l = Instant::now();
+                    eprintln!(
+                        "start {k} ({mesh} mesh): iteration {:>4}/{max_it}  objective {:.6e}  infeasibility {:.2e}  {:.0} s",
+                        it.iteration,
+                        it.objective,
+                        it.primal_infeasibility,
+                        begin_search.elapsed().as_secs_f64()
+                    );
+                }
+            }
+        };
+        let (s, summary) = upright_study::search::search(&prepared, jobs, &done, &each)?;
         (s, Some(summary))
     } else {
         (prepared.solve(None, Some(&mut progress))?, None)

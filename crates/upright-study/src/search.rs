@@ -3,15 +3,34 @@
 //! which starts ended in the same optimum.
 //!
 //! The result does not depend on how many threads run it: each start's guess depends on
-//! the study alone (see [`crate::study::Search`]), each solve is deterministic, and the
-//! best is chosen by objective with ties broken by start index.
+//! the study alone (see [`crate::study::Search`]), each solve runs on one thread of its
+//! own ([`on_one_thread`]), and the best is chosen by objective with ties broken by start
+//! index.
 
 use crate::output::{SearchSummary, StartRecord};
 use crate::prepare::{prepare, Prepared};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
-use upright_ocp::{Solution, Trajectory};
+use upright_ocp::{Iteration, Solution, Trajectory};
+
+/// Runs `f` on a thread pool of one thread, so that nothing in it is split across
+/// threads. The interior-point solver's sparse factorisation (feral) assembles its
+/// fronts in parallel in the order its threads finish, which changes the last digits of
+/// a solve with the machine's load and with how many solves share the cores: measured,
+/// the same start solved alone and beside another ended at objectives differing in the
+/// 13th digit, and a perturbed start in 131 against 118 iterations.
+pub fn on_one_thread<T: Send>(f: impl FnOnce() -> T + Send) -> Result<T, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| format!("cannot build a one-thread pool: {e}"))?;
+    Ok(pool.install(f))
+}
+
+/// Hears of every solver iteration of every start: the start's index, the mesh
+/// (`coarse` or `fine`) and the iteration.
+pub type IterationReport<'a> = &'a (dyn Fn(usize, &str, &Iteration) + Sync);
 
 /// Two converged starts are in the same optimum when their objectives agree to this
 /// relative tolerance and their coordinates to [`SAME_COORDINATES`] everywhere.
@@ -91,20 +110,45 @@ fn coarse_problem(prepared: &Prepared) -> Result<Prepared, String> {
     prepare(&study, &[])
 }
 
+/// Start `k` on problems of its own, built afresh from `prepared`'s study: a solve
+/// leaves state in its transcription (caches, adaptive choices) that would make a start's
+/// last digits depend on which starts ran before it, or beside it, on the same problem.
+fn fresh_start(
+    prepared: &Prepared,
+    k: usize,
+    iteration: IterationReport<'_>,
+) -> Result<(Solution, Option<usize>), String> {
+    let own = prepare(&prepared.study, &[])?;
+    let coarse = match prepared.study.search.coarse_first {
+        true => Some(coarse_problem(&own)?),
+        false => None,
+    };
+    solve_start(&own, coarse.as_ref(), k, iteration)
+}
+
 /// Start `k`: on the coarse problem first when there is one, then on `prepared`'s mesh
 /// from that solution; the solution and the coarse solve's iterations.
 fn solve_start(
     prepared: &Prepared,
     coarse: Option<&Prepared>,
     k: usize,
+    iteration: IterationReport<'_>,
 ) -> Result<(Solution, Option<usize>), String> {
+    let mut fine = |it: &Iteration| {
+        iteration(k, "fine", it);
+        true
+    };
     match coarse {
         None => prepared
-            .solve_guess(&start_guess(prepared, k), None)
+            .solve_guess(&start_guess(prepared, k), Some(&mut fine))
             .map(|s| (s, None)),
         Some(c) => {
-            let first = c.solve_guess(&start_guess(c, k), None)?;
-            let s = prepared.solve(Some(first.reached()), None)?;
+            let mut on_coarse = |it: &Iteration| {
+                iteration(k, "coarse", it);
+                true
+            };
+            let first = c.solve_guess(&start_guess(c, k), Some(&mut on_coarse))?;
+            let s = prepared.solve(Some(first.reached()), Some(&mut fine))?;
             Ok((s, Some(first.iterations)))
         }
     }
@@ -128,19 +172,17 @@ fn same_optimum(a: &Solution, b: &Solution, ndof: usize) -> bool {
 
 /// Solves every start of `prepared`'s search on at most `jobs` threads; `done` hears of
 /// each finished start (its record, how many are done, seconds since the search
-/// began). Returns the kept solution (the lowest converged objective, ties to the lower
+/// began), `iteration` of every solver iteration. Returns the kept solution (the lowest converged objective, ties to the lower
 /// index; the lowest objective of all if none converged) and the search's summary.
 pub fn search(
     prepared: &Prepared,
     jobs: usize,
     done: &(dyn Fn(&StartRecord, usize, f64) + Sync),
+    iteration: IterationReport<'_>,
 ) -> Result<(Solution, SearchSummary), String> {
     let n = prepared.study.search.starts;
     let begin = Instant::now();
-    let coarse = match prepared.study.search.coarse_first {
-        true => Some(coarse_problem(prepared)?),
-        false => None,
-    };
+
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     type Outcome = Result<(Solution, Option<usize>, f64), String>;
@@ -153,7 +195,8 @@ pub fn search(
                     break;
                 }
                 let t0 = Instant::now();
-                let r = solve_start(prepared, coarse.as_ref(), k)
+                let r = on_one_thread(|| fresh_start(prepared, k, iteration))
+                    .and_then(|r| r)
                     .map(|(s, c)| (s, c, t0.elapsed().as_secs_f64()));
                 let record = r.as_ref().ok().map(|(s, c, secs)| StartRecord {
                     index: k,

@@ -168,12 +168,18 @@ pub fn read_results(members: &[Member], out: &Path) -> Result<Vec<MemberResult>,
 /// guess.
 fn solve_own(
     p: &crate::prepare::Prepared,
-    progress: &mut dyn FnMut(&upright_ocp::Iteration) -> bool,
+    progress: &mut (dyn FnMut(&upright_ocp::Iteration) -> bool + Send),
 ) -> Result<upright_ocp::Solution, String> {
     if p.study.search.is_search() {
-        crate::search::search(p, 1, &|_, _, _| {}).map(|(s, _)| s)
+        let progress = Mutex::new(progress);
+        let each = |_: usize, _: &str, it: &upright_ocp::Iteration| {
+            if let Ok(mut f) = progress.lock() {
+                f(it);
+            }
+        };
+        crate::search::search(p, 1, &|_, _, _| {}, &each).map(|(s, _)| s)
     } else {
-        p.solve(None, Some(progress))
+        crate::search::on_one_thread(|| p.solve(None, Some(progress)))?
     }
 }
 
@@ -320,16 +326,19 @@ pub fn polish_sweep(
             if i >= members.len() {
                 return;
             }
-            let r = polish_member(
-                study,
-                members,
-                &dirs,
-                &before,
-                &state.changed,
-                &staging,
-                i,
-                report,
-            );
+            let r = crate::search::on_one_thread(|| {
+                polish_member(
+                    study,
+                    members,
+                    &dirs,
+                    &before,
+                    &state.changed,
+                    &staging,
+                    i,
+                    report,
+                )
+            })
+            .and_then(|r| r);
             match r {
                 Ok(k) => {
                     if let Ok(mut v) = kept.lock() {

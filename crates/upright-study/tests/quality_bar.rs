@@ -29,7 +29,7 @@ fn predict(file: &str) -> Summary {
         "{file} solves on a coarse mesh first"
     );
     let p = prepare(&study, &[]).unwrap();
-    let (sol, _) = search(&p, 1, &|_, _, _| {}).unwrap();
+    let (sol, _) = search(&p, 1, &|_, _, _| {}, &|_, _, _| {}).unwrap();
     assert!(
         sol.converged(),
         "{file}: {} after {} its",

@@ -18,8 +18,8 @@ fn a_search_does_not_depend_on_its_threads() {
     // Determinism is the point, not convergence: keep the solves short.
     study.solver.max_iterations = 150;
     let p = prepare(&study, &[]).unwrap();
-    let (a, sa) = search(&p, 1, &|_, _, _| {}).unwrap();
-    let (b, sb) = search(&p, 2, &|_, _, _| {}).unwrap();
+    let (a, sa) = search(&p, 1, &|_, _, _| {}, &|_, _, _| {}).unwrap();
+    let (b, sb) = search(&p, 2, &|_, _, _| {}, &|_, _, _| {}).unwrap();
     let key = |s: &upright_study::output::SearchSummary| {
         let starts: Vec<_> = s
             .starts
