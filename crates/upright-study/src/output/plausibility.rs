@@ -115,6 +115,10 @@ fn max_of(v: impl Iterator<Item = f64>) -> Option<f64> {
     v.fold(None, |m, x| Some(m.map_or(x, |m: f64| m.max(x))))
 }
 
+fn min_of(v: impl Iterator<Item = f64>) -> Option<f64> {
+    v.fold(None, |m, x| Some(m.map_or(x, |m: f64| m.min(x))))
+}
+
 /// What the checks need besides the series.
 pub struct Context<'a> {
     /// Path bounds of every generalised coordinate (series order).
@@ -228,28 +232,25 @@ pub fn assess(series: &TimeSeries, context: &Context<'_>) -> Plausibility {
             max_of(rows.iter().take_while(|r| r.time <= t_so).map(|r| r.q[h]))
                 .map(|m| (m - start).to_degrees())
         });
-        if let Some(v) = rises.fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x)))) {
+        if let Some(v) = min_of(rises) {
             measures.push(("hip_flexion_rise_before_seat_off_deg", v, None));
         }
     }
-    if let Some(v) = rows
-        .iter()
-        .map(|r| r.com_velocity[0])
-        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))))
-    {
+    if let Some(v) = min_of(rows.iter().map(|r| r.com_velocity[0])) {
         measures.push(("com_forward_velocity_min_mps", v, None));
     }
     for (name, pattern, sign) in [
         ("hip_extension_moment_peak_nm_per_kg", "hip_flexion_*", -1.0),
         ("knee_extension_moment_peak_nm_per_kg", "knee_angle_*", 1.0),
     ] {
-        let peak = series
-            .coordinates
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| matches(pattern, &c.name))
-            .filter_map(|(i, _)| max_of(rows.iter().map(|r| sign * r.moments[i])))
-            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+        let peak = max_of(
+            series
+                .coordinates
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| matches(pattern, &c.name))
+                .filter_map(|(i, _)| max_of(rows.iter().map(|r| sign * r.moments[i]))),
+        );
         if let (Some(p), true) = (peak, context.mass > 0.0) {
             measures.push((name, p / context.mass, None));
         }
