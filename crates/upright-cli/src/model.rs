@@ -147,6 +147,20 @@ fn print_summary(s: &ModelSummary) {
             c.name, c.sphere, c.body, c.radius, c.half_space
         );
     }
+    if !s.markers.is_empty() {
+        println!("markers ({}):", s.markers.len());
+        for m in &s.markers {
+            println!(
+                "  {:<24} on {:<16} at [{:.5}, {:.5}, {:.5}] m{}",
+                m.name,
+                m.body,
+                m.location[0],
+                m.location[1],
+                m.location[2],
+                if m.fixed { ", fixed" } else { "" }
+            );
+        }
+    }
     if !s.unsupported.is_empty() {
         println!("skipped (unsupported):");
         for u in &s.unsupported {

@@ -2,7 +2,8 @@
 //! forces and smooth contact, with every physics function written once over
 //! [`upright_scalar::Scalar`] so it runs in `f64` and in dual numbers.
 //!
-//! - [`osim`] reads OpenSim 4.x models into a [`Model`].
+//! - [`osim`] reads OpenSim models (4.x, and the 3.x layouts as OpenSim 4.6 upgrades them)
+//!   into a [`Model`], with their markers ([`marker`]).
 //! - [`dynamics`] computes kinematics, inverse dynamics (recursive Newton-Euler), the
 //!   mass matrix and forward dynamics, with actuator, passive and contact forces.
 //! - [`muscle`] holds muscles as read and the De Groote-Fregly 2016 muscle model
@@ -50,6 +51,7 @@ pub mod expression;
 pub mod force;
 pub mod function;
 pub mod joint;
+pub mod marker;
 pub mod math;
 pub mod model;
 pub mod muscle;

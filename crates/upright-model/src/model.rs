@@ -8,6 +8,7 @@ use crate::force::{
     ExpressionBasedCoordinateForce, FrictionModel, SmoothContact, SpringGeneralizedForce,
 };
 use crate::joint::Joint;
+use crate::marker::Marker;
 use crate::math::Vec3;
 use crate::muscle::Muscle;
 use crate::path::WrapObject;
@@ -63,6 +64,8 @@ pub struct Model {
     pub muscles: Vec<Muscle>,
     /// Wrap objects.
     pub wrap_objects: Vec<WrapObject>,
+    /// Markers of the `MarkerSet`.
+    pub markers: Vec<Marker>,
     /// Elements skipped by the reader.
     pub skipped: Vec<SkippedElement>,
     /// Friction model used by every contact pair.
@@ -109,6 +112,11 @@ impl Model {
     /// Index of a body by name.
     pub fn body_index(&self, name: &str) -> Option<usize> {
         self.bodies.iter().position(|b| b.name == name)
+    }
+
+    /// Index of a marker by name.
+    pub fn marker_index(&self, name: &str) -> Option<usize> {
+        self.markers.iter().position(|m| m.name == name)
     }
 
     /// Index of a contact pair by its sphere's name or the pair's name.

@@ -1,6 +1,7 @@
 //! `Body` and the wrap objects it carries.
 
 use super::frames::pose;
+use super::legacy;
 use super::xml::{child, name_of, set_objects, text_of, Ctx};
 use crate::body::Body;
 use crate::error::Result;
@@ -20,10 +21,13 @@ pub(crate) fn parse_body(ctx: &Ctx, n: Node) -> Result<Body> {
         return Err(ctx.invalid(n, "mass", &mass.to_string(), "must not be negative"));
     }
     let com = ctx.vec3_or(n, "mass_center", [0.0; 3])?;
-    let i = ctx.fixed_or(n, "inertia", [0.0; 6])?;
+    let (i, property) = match legacy::inertia(ctx, n)? {
+        Some(i) if child(n, "inertia").is_none() => (i, "inertia_xx"),
+        _ => (ctx.fixed_or(n, "inertia", [0.0; 6])?, "inertia"),
+    };
     if i[..3].iter().any(|&v| v < 0.0) {
-        let text = text_of(n, "inertia").unwrap_or("");
-        return Err(ctx.invalid(n, "inertia", text, "principal moments must not be negative"));
+        let text = format!("{} {} {}", i[0], i[1], i[2]);
+        return Err(ctx.invalid(n, property, &text, "principal moments must not be negative"));
     }
     Ok(Body {
         name: name_of(n).to_string(),

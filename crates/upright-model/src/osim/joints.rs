@@ -2,6 +2,7 @@
 
 use super::frames::{Fixed, FrameTable};
 use super::functions::{find_function, parse_function};
+use super::legacy;
 use super::xml::{child, elements, name_of, text_of, Ctx};
 use crate::coordinate::Coordinate;
 use crate::error::Result;
@@ -46,10 +47,19 @@ pub(crate) fn parse_joint<'a, 'input>(
     table: &FrameTable<'a, 'input>,
     n: Node<'a, 'input>,
 ) -> Result<RawJoint<'a, 'input>> {
-    let (parent, child_frame) = sockets(ctx, table, n)?;
-    let coords: Vec<Node> = child(n, "coordinates")
-        .map(|c| elements(c).collect())
-        .unwrap_or_default();
+    let nested = legacy::is_nested(n);
+    let (parent, child_frame) = if nested {
+        legacy::sockets(ctx, table, n)?
+    } else {
+        sockets(ctx, table, n)?
+    };
+    let coords: Vec<Node> = if nested {
+        legacy::coordinates(n)
+    } else {
+        child(n, "coordinates")
+            .map(|c| elements(c).collect())
+            .unwrap_or_default()
+    };
     let mut coordinates = Vec::with_capacity(coords.len());
     for c in &coords {
         if c.tag_name().name() != "Coordinate" {

@@ -1,4 +1,5 @@
-//! Reading OpenSim 4.x `.osim` files.
+//! Reading OpenSim `.osim` files: the 4.x layout, and the layouts before 4.0 (document
+//! versions 20303 and 30000) as OpenSim 4.6 upgrades them on load (`legacy.rs`).
 //!
 //! The reader walks the model's sets (`BodySet`, `JointSet`, `ConstraintSet`, `ForceSet`,
 //! `ContactGeometrySet`) and its `components` list. A component of a class upright does
@@ -14,7 +15,9 @@ mod forces;
 mod frames;
 mod functions;
 mod joints;
+mod legacy;
 mod lookup;
+mod markers;
 mod muscles;
 mod tree;
 mod xml;
@@ -85,6 +88,7 @@ pub(crate) struct Parts<'a, 'input> {
     pub constraints: Vec<Node<'a, 'input>>,
     pub forces: Vec<Node<'a, 'input>>,
     pub geometry: Vec<Node<'a, 'input>>,
+    pub markers: Option<Node<'a, 'input>>,
 }
 
 /// Sort a component into `parts`, or report it unsupported.
@@ -121,8 +125,25 @@ fn collect<'a, 'input>(
         let tag = n.tag_name().name();
         match tag {
             "Ground" => parts.ground = Some(n),
-            "BodySet" | "JointSet" | "ConstraintSet" | "ForceSet" | "ContactGeometrySet"
-            | "ComponentSet" => {
+            "BodySet" => {
+                // Before 4.0 the ground is a body of the set and joints sit in bodies.
+                let has_ground = elements(model).any(|e| e.tag_name().name() == "Ground");
+                for o in set_objects(n) {
+                    let is_ground = o.tag_name().name() == "Body"
+                        && xml::name_of(o) == legacy::GROUND
+                        && !has_ground
+                        && parts.ground.is_none();
+                    if is_ground {
+                        parts.ground = Some(o);
+                        continue;
+                    }
+                    classify(ctx, o, &mut parts)?;
+                    if let Some(j) = legacy::nested_joint(o) {
+                        classify(ctx, j, &mut parts)?;
+                    }
+                }
+            }
+            "JointSet" | "ConstraintSet" | "ForceSet" | "ContactGeometrySet" | "ComponentSet" => {
                 for o in set_objects(n) {
                     classify(ctx, o, &mut parts)?;
                 }
@@ -132,8 +153,9 @@ fn collect<'a, 'input>(
                     classify(ctx, o, &mut parts)?;
                 }
             }
+            "MarkerSet" => parts.markers = Some(n),
             // Sets that do not change the dynamics upright computes.
-            "MarkerSet" | "defaults" => {}
+            "defaults" => {}
             // Sets whose members upright would have to run.
             "ControllerSet" | "ProbeSet" => {
                 for o in set_objects(n) {

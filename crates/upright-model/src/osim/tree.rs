@@ -7,6 +7,7 @@ use super::forces::{parse_force, ParsedForce};
 use super::frames::FrameTable;
 use super::joints::{parse_joint, RawJoint};
 use super::lookup::Lookup;
+use super::markers::parse_markers;
 use super::muscles::{is_muscle, parse_muscle};
 use super::xml::{name_of, Ctx};
 use super::Parts;
@@ -247,6 +248,10 @@ pub(crate) fn build<'a, 'input>(
             None => {}
         }
     }
+    let markers = match parts.markers {
+        Some(set) => parse_markers(ctx, &look, set)?,
+        None => Vec::new(),
+    };
     let mut m = Model {
         name: name_of(model).to_string(),
         file: ctx.file.to_string(),
@@ -264,6 +269,7 @@ pub(crate) fn build<'a, 'input>(
         contacts,
         muscles,
         wrap_objects,
+        markers,
         skipped: std::mem::take(&mut ctx.skipped),
         friction: FrictionModel::default(),
         dofs: Vec::new(),

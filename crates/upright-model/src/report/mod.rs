@@ -6,6 +6,6 @@ mod summary;
 
 pub use named::{inverse_dynamics_named, NamedInverseDynamics, NamedState};
 pub use summary::{
-    summary, ActuatorInfo, BodyInfo, ContactInfo, CoordinateInfo, ForceInfo, JointInfo,
+    summary, ActuatorInfo, BodyInfo, ContactInfo, CoordinateInfo, ForceInfo, JointInfo, MarkerInfo,
     ModelSummary,
 };

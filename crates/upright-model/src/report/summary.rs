@@ -93,6 +93,19 @@ pub struct ContactInfo {
     pub half_space: String,
 }
 
+/// A marker.
+#[derive(Clone, Debug, Serialize)]
+pub struct MarkerInfo {
+    /// Name.
+    pub name: String,
+    /// Body it is fixed on.
+    pub body: String,
+    /// Position in the body's frame (m).
+    pub location: [f64; 3],
+    /// OpenSim's `fixed` flag (marker placement may not move it).
+    pub fixed: bool,
+}
+
 /// Everything `model info` prints.
 #[derive(Clone, Debug, Serialize)]
 pub struct ModelSummary {
@@ -118,6 +131,8 @@ pub struct ModelSummary {
     pub contacts: Vec<ContactInfo>,
     /// Friction model of the contact pairs.
     pub friction: FrictionModel,
+    /// Markers.
+    pub markers: Vec<MarkerInfo>,
     /// Elements skipped as unsupported.
     pub unsupported: Vec<SkippedElement>,
     /// Notes (e.g. that muscles apply no force yet).
@@ -253,6 +268,16 @@ pub fn summary(m: &Model) -> ModelSummary {
             })
             .collect(),
         friction: m.friction,
+        markers: m
+            .markers
+            .iter()
+            .map(|k| MarkerInfo {
+                name: k.name.clone(),
+                body: bname(k.body),
+                location: k.location.to_array(),
+                fixed: k.fixed,
+            })
+            .collect(),
         unsupported: m.skipped.clone(),
         notes,
     }
