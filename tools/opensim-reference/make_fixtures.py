@@ -31,6 +31,7 @@ import opensim as osim
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 SHARED = os.path.normpath(os.path.join(REPO, "..", "shared", "models"))
+DATA = os.path.normpath(os.path.join(REPO, "..", "shared", "data", "opensim-core"))
 OUT = os.path.join(REPO, "crates", "upright-model", "tests", "fixtures")
 N_STATES = 24
 SEED = 20261213
@@ -48,13 +49,19 @@ def model_files():
     files.append(("verification", os.path.join(OUT, "verification.osim")))
     # The same with ExpressionBasedCoordinateForces (nonlinear formulas in q and qdot).
     files.append(("expression", os.path.join(OUT, "expression.osim")))
+    # 3-D models with markers, in OpenSim's pre-4.0 layouts (OpenSim upgrades them on
+    # load): gait2354's scaled subject (CustomJoints, SimmSpline knee translations scaled
+    # by MultiplierFunctions, 23 coordinates, 39 markers) and Moco's planar 10-DOF
+    # marker-tracking model.
+    files.append(("gait2354_subject01", os.path.join(DATA, "gait2354", "ik_test_subject01_simbody.osim")))
+    files.append(("marker_tracking_10dof", os.path.join(DATA, "marker_tracking_10dof", "subject01.osim")))
     return [(label, path) for label, path in files if os.path.exists(path)]
 
 
 # Models added after the first fixtures draw from a generator of their own (seeded with
 # SEED and their label), so that adding one changes no other fixture: the others share
 # one generator in the order of model_files().
-OWN_GENERATOR = {"expression"}
+OWN_GENERATOR = {"expression", "gait2354_subject01", "marker_tracking_10dof"}
 
 
 def expression_forces(model):
@@ -212,6 +219,12 @@ def sample(model, label, path, rng):
             "body_origins": {b.getName(): vec3(b.getPositionInGround(state)) for b in bodies},
             "coupled": {d: values[d] for d in dependent},
         }
+        markers = model.getMarkerSet()
+        if markers.getSize() > 0:
+            entry["markers"] = {
+                markers.get(i).getName(): vec3(markers.get(i).getLocationInGround(state))
+                for i in range(markers.getSize())
+            }
         tau = solver.solve(state, udot)
         entry["id_with_contact"] = {names_u[i]: tau.get(i) for i in range(n)}
         forces = {}
@@ -253,7 +266,8 @@ def sample(model, label, path, rng):
             "enabled one."
             if expression_forces(model)
             else ""
-        ),
+        )
+        + (" markers: Marker.getLocationInGround." if model.getMarkerSet().getSize() else ""),
         "states": states,
     }
 
@@ -262,7 +276,14 @@ def main():
     osim.Logger.setLevelString("error")
     os.makedirs(OUT, exist_ok=True)
     rng = random.Random(SEED)
+    # Labels on the command line write only those fixtures (models with a generator of
+    # their own, so that the others' draws do not change).
+    only = set(sys.argv[1:])
+    if only - OWN_GENERATOR:
+        sys.exit(f"only models with their own generator can be written alone: {sorted(OWN_GENERATOR)}")
     for label, path in model_files():
+        if only and label not in only:
+            continue
         model = osim.Model(path)
         gen = random.Random(f"{SEED}:{label}") if label in OWN_GENERATOR else rng
         data = sample(model, label, path, gen)

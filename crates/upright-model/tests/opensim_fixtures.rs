@@ -13,6 +13,7 @@ use std::path::Path;
 use upright_model::dynamics::{
     center_of_mass, expand, inverse_dynamics, kinematics, mass_matrix_full, ForceSet,
 };
+use upright_model::marker::marker_positions;
 use upright_model::{read_file, Model, ReadOptions};
 
 const RTOL: f64 = 1e-9;
@@ -157,6 +158,14 @@ fn compare_within(fixture: &str, rtol: f64) {
             let b = model.body_index(name).expect("body");
             rep.check("body origin", k, &kin.bodies[b].pose.p.to_array(), &nums(p));
         }
+        if let Some(markers) = st.get("markers").and_then(Value::as_object) {
+            assert_eq!(markers.len(), model.markers.len(), "{fixture}: markers");
+            let ours = marker_positions(&model, &kin);
+            for (name, p) in markers {
+                let i = model.marker_index(name).expect("marker");
+                rep.check("marker", k, &ours[i].to_array(), &nums(p));
+            }
+        }
         // Inverse dynamics on every coordinate (OpenSim ignores constraints here).
         for (key, set) in [
             (
@@ -262,4 +271,17 @@ fn verification_model_matches_opensim() {
 #[test]
 fn expression_forces_match_opensim() {
     compare_within("expression.json", 1e-10);
+}
+
+/// gait2354's scaled subject, read from its pre-4.0 file: 3-D CustomJoints with SimmSpline
+/// knee translations scaled by MultiplierFunctions, 23 coordinates, 39 markers.
+#[test]
+fn gait2354_subject_matches_opensim() {
+    compare("gait2354_subject01.json");
+}
+
+/// Moco's planar 10-DOF marker-tracking model (version 30000), with its 39 markers.
+#[test]
+fn marker_tracking_10dof_matches_opensim() {
+    compare("marker_tracking_10dof.json");
 }
