@@ -8,6 +8,7 @@ mod bench_study;
 mod choice;
 mod equilibrium;
 mod example;
+mod ik;
 mod ioc;
 mod ioc_identifiability;
 mod model;
@@ -45,6 +46,9 @@ enum Command {
     /// Process measured joint angles into a ground truth: filter, differentiate, cut at
     /// motion onset and end, normalise time, average trials.
     Process(process::ProcessArgs),
+    /// Inverse kinematics of a marker trial (`.trc`), as OpenSim's InverseKinematicsTool
+    /// poses it: ik.mot, marker_errors.sto, ik_summary.json.
+    Ik(ik::IkArgs),
     /// Inverse optimal control: recover objective weights from a study file (TOML).
     Ioc(ioc::IocArgs),
     /// Predict a motion from a study file: solution.sto, timeseries.csv, summary.json.
@@ -71,6 +75,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::run(&a),
         Command::Model(a) => model::run(&a),
         Command::Equilibrium(a) => equilibrium::run(&a),
+        Command::Ik(a) => ik::run(&a),
         Command::Ioc(a) => ioc::run(&a),
         Command::Process(a) => process::run(&a),
         Command::Predict(a) => predict::run(&a),

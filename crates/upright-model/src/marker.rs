@@ -28,3 +28,36 @@ pub fn marker_positions<S: Scalar>(model: &Model, kin: &Kinematics<S>) -> Vec<Ve
         .map(|m| kin.bodies[m.body].point_position(m.location))
         .collect()
 }
+
+/// Derivatives of every marker's ground position with respect to the model's generalised
+/// coordinates ([`Model::dofs`] order): `out[marker][dof]`, from the joints' partial
+/// velocities in `kin` (so exact, one kinematics pass). A coupled coordinate's share
+/// reaches its independent one through the coupler's slope.
+pub fn marker_jacobian(model: &Model, kin: &Kinematics<f64>) -> Vec<Vec<Vec3<f64>>> {
+    let nc = model.coordinates.len();
+    let mut full = vec![Vec3::zero(); nc];
+    let mut out = Vec::with_capacity(model.markers.len());
+    for m in &model.markers {
+        full.iter_mut().for_each(|v| *v = Vec3::zero());
+        let p = kin.bodies[m.body].point_position(m.location);
+        let mut b = m.body;
+        while let Some(j) = model.bodies[b].joint {
+            let joint = &model.joints[j];
+            let o = kin.joint_origin[j];
+            for &c in &joint.coordinates {
+                let (w, v) = kin.partials[c];
+                full[c] = v + w.cross(p - o);
+            }
+            b = joint.parent;
+        }
+        let mut row: Vec<Vec3<f64>> = model.dofs.iter().map(|&c| full[c]).collect();
+        for cp in &model.couplers {
+            if let Some(i) = model.dof_of[cp.independent] {
+                let slope = cp.function.eval(kin.state.q[cp.independent]).d1 * cp.scale;
+                row[i] += full[cp.dependent].scale_f(slope);
+            }
+        }
+        out.push(row);
+    }
+    out
+}

@@ -1,5 +1,5 @@
 //! OpenSim `.sto` tables in the MocoTrajectory layout: a name line, `key=value` header
-//! lines ending with `inDegrees=no` and `endheader`, a tab-separated label row starting
+//! lines ending with `inDegrees` and `endheader`, a tab-separated label row starting
 //! with `time`, then one row per time.
 
 use crate::error::{Result, SimError};
@@ -16,6 +16,9 @@ pub struct StoTable<'a> {
     pub labels: Vec<String>,
     /// Rows: time (s) and one value per label.
     pub rows: Vec<(f64, Vec<f64>)>,
+    /// The `inDegrees` header: whether rotational columns are in degrees (OpenSim's
+    /// motion files, `.mot`) or radians (MocoTrajectory tables).
+    pub in_degrees: bool,
 }
 
 impl StoTable<'_> {
@@ -30,7 +33,11 @@ impl StoTable<'_> {
             let _ = writeln!(s, "{k}={v}");
         }
         let _ = writeln!(s, "DataType=double");
-        let _ = writeln!(s, "inDegrees=no");
+        let _ = writeln!(
+            s,
+            "inDegrees={}",
+            if self.in_degrees { "yes" } else { "no" }
+        );
         let _ = writeln!(s, "endheader");
         s.push_str("time");
         for l in &self.labels {
@@ -68,6 +75,7 @@ mod tests {
             header: vec![("num_states", "1".into())],
             labels: vec!["/jointset/j/q/value".into()],
             rows: vec![(0.0, vec![1.5])],
+            in_degrees: false,
         };
         let text = t.to_text();
         let lines: Vec<&str> = text.lines().collect();

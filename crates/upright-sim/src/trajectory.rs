@@ -67,6 +67,7 @@ impl Trajectory {
             ],
             labels,
             rows,
+            in_degrees: false,
         }
     }
 
@@ -88,6 +89,7 @@ impl Trajectory {
             header: Vec::new(),
             labels,
             rows,
+            in_degrees: false,
         }
     }
 

@@ -7,6 +7,8 @@ pub mod onset;
 pub mod pipeline;
 pub mod spline;
 pub mod table;
+pub mod trc;
 
 pub use pipeline::{process_trials, ProcessSettings, ProcessedTrial, Summary};
 pub use table::{read_table, Table, TableError};
+pub use trc::{parse_trc, read_trc, MarkerTable};
