@@ -30,8 +30,8 @@ impl Default for Options {
     fn default() -> Self {
         Self {
             max_iterations: 200,
-            gradient_tolerance: 1e-12,
-            step_tolerance: 1e-11,
+            gradient_tolerance: 1e-10,
+            step_tolerance: 1e-9,
         }
     }
 }
@@ -89,7 +89,7 @@ pub fn minimise(
     let mut cost = half_square(&r);
     let (mut g, mut a) = (vec![0.0; n], vec![0.0; n * n]);
     normal_equations(&jac, &r, m, n, &mut g, &mut a);
-    let mut mu = 1e-3 * (0..n).map(|i| a[i * n + i]).fold(0.0, f64::max).max(1e-12);
+    let mut mu = 1e-8 * (0..n).map(|i| a[i * n + i]).fold(0.0, f64::max).max(1e-12);
     let mut nu = 2.0;
     let mut iterations = 1;
     let (mut x_new, mut r_new) = (vec![0.0; n], vec![0.0; m]);

@@ -1,0 +1,60 @@
+//! Inverse kinematics of the Gait2354 walking trial (OpenSim's tutorial set-up: 73
+//! frames, 31 markers, 23 coordinates): the median over repeats of reading the model,
+//! set-up and marker file, and of solving the trial.
+//!
+//!     cargo bench -p upright-ik --bench ik [-- REPEATS]
+//!
+//! `tools/opensim-reference/bench_ik.py` times OpenSim 4.6's tool on the same trial side
+//! by side with `upright ik`.
+
+use std::path::PathBuf;
+use std::time::Instant;
+use upright_analysis::process::read_trc;
+use upright_ik::lsq::Options;
+use upright_ik::{frames_in, read_setup, solve_trial, IkProblem};
+use upright_model::{read_file, ReadOptions};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let repeats: usize = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(21);
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/opensim-core/gait2354");
+    if !dir.is_dir() {
+        eprintln!("{} not found: nothing to measure", dir.display());
+        return;
+    }
+    let (mut read_s, mut solve_s) = (Vec::new(), Vec::new());
+    let mut iterations = 0;
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        let model = read_file(
+            dir.join("ik_test_subject01_simbody.osim"),
+            ReadOptions {
+                skip_unsupported: true,
+            },
+        )
+        .expect("model");
+        let setup = read_setup(&dir.join("subject01_Setup_IK.xml")).expect("set-up");
+        let trc = read_trc(&dir.join("subject01_walk1.trc")).expect("markers");
+        let problem = IkProblem::new(&model, &setup.tasks, &trc, "trc", None).expect("tasks");
+        let frames = frames_in(&trc, "trc", setup.time_range).expect("frames");
+        let t1 = Instant::now();
+        let r = solve_trial(&problem, &trc, &frames, Options::default(), |_, _| {});
+        let t2 = Instant::now();
+        iterations = r.frames.iter().map(|f| f.iterations).sum();
+        read_s.push((t1 - t0).as_secs_f64());
+        solve_s.push((t2 - t1).as_secs_f64());
+    }
+    println!("Gait2354 walking trial IK, 73 frames, {iterations} iterations, median of {repeats}:");
+    println!("  read model, set-up and markers  {:8.2} ms", 1e3 * median(read_s.clone()));
+    println!("  solve                           {:8.2} ms", 1e3 * median(solve_s.clone()));
+    let total: Vec<f64> = read_s.iter().zip(&solve_s).map(|(a, b)| a + b).collect();
+    println!("  total                           {:8.2} ms", 1e3 * median(total));
+}
