@@ -3,10 +3,10 @@
 Runs the tutorial's own set-up (`subject01_Setup_IK.xml`: its task set, time range
 0.4-1.6 s, accuracy 1e-5) on the scaled subject model it names
 (`ik_test_subject01_simbody.osim` in ../shared/data/opensim-core/gait2354) and writes
-OpenSim's outputs, unchanged, to crates/upright-ik/tests/fixtures/opensim/:
+OpenSim's outputs, unchanged, to crates/upright-lab/tests/fixtures/opensim/:
 `subject01_walk1_ik.mot` (joint angles in degrees) and
 `subject01_walk1_ik_ik_marker_errors.sto` (per frame: total squared error, RMS and
-maximum marker error). crates/upright-ik/tests/opensim.rs compares upright's IK with them.
+maximum marker error). crates/upright-lab/tests/opensim.rs compares upright's IK with them.
 
     .venv-ref/bin/python tools/opensim-reference/run_ik.py
 """
@@ -21,7 +21,7 @@ import opensim as osim
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data", "opensim-core", "gait2354"))
-OUT = os.path.join(ROOT, "crates", "upright-ik", "tests", "fixtures", "opensim")
+OUT = os.path.join(ROOT, "crates", "upright-lab", "tests", "fixtures", "opensim")
 
 
 def main():

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use upright_analysis::process::{read_table, read_trc};
-use upright_ik::lsq::Options;
-use upright_ik::setup::MarkerTask;
-use upright_ik::{frames_in, read_setup, read_tasks, solve_trial, IkProblem, TaskSet};
+use upright_lab::ik::setup::MarkerTask;
+use upright_lab::ik::{frames_in, read_setup, read_tasks, solve_trial, IkProblem, TaskSet};
+use upright_lab::lsq::Options;
 use upright_model::{read_file, ReadOptions};
 
 /// Arguments of `upright ik`.
@@ -135,7 +135,7 @@ pub fn run(a: &IkArgs) -> Result<ExitCode, CliError> {
         },
     );
     let solve_s = solve_start.elapsed().as_secs_f64();
-    upright_ik::output::write(&result, &a.out)?;
+    upright_lab::ik::output::write(&result, &a.out)?;
     let rms: Vec<f64> = result.frames.iter().map(|f| f.rms_error()).collect();
     let (worst_frame, worst) = result
         .frames

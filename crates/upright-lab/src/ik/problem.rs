@@ -6,8 +6,8 @@
 //! marker missing from a frame is left out of that frame.
 
 use crate::error::{IkError, Result};
+use crate::ik::setup::{CoordinateValue, TaskSet};
 use crate::lsq::Residuals;
-use crate::setup::{CoordinateValue, TaskSet};
 use upright_analysis::process::spline::CubicSpline;
 use upright_analysis::process::{MarkerTable, Table};
 use upright_model::coordinate::MotionType;

@@ -6,9 +6,9 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use upright_analysis::process::{parse_trc, MarkerTable};
-use upright_ik::lsq::Options;
-use upright_ik::setup::MarkerTask;
-use upright_ik::{frames_in, read_tasks, solve_trial, IkProblem, TaskSet};
+use upright_lab::ik::setup::MarkerTask;
+use upright_lab::ik::{frames_in, read_tasks, solve_trial, IkProblem, TaskSet};
+use upright_lab::lsq::Options;
 use upright_model::dynamics::kinematics;
 use upright_model::marker::marker_positions;
 use upright_model::{read_file, Model, ReadOptions};

@@ -6,8 +6,8 @@
 use std::path::PathBuf;
 use upright_analysis::process::table::parse_table;
 use upright_analysis::process::{read_trc, Table};
-use upright_ik::lsq::Options;
-use upright_ik::{frames_in, read_setup, solve_trial, IkProblem};
+use upright_lab::ik::{frames_in, read_setup, solve_trial, IkProblem};
+use upright_lab::lsq::Options;
 use upright_model::{read_file, ReadOptions};
 
 fn data() -> Option<PathBuf> {

@@ -2,8 +2,8 @@
 //! starting from the previous frame's solution (the first from the model's defaults).
 
 use crate::error::{IkError, Result};
+use crate::ik::problem::IkProblem;
 use crate::lsq::{minimise, Options, Residuals};
-use crate::problem::IkProblem;
 use upright_analysis::process::MarkerTable;
 use upright_model::dynamics::expand;
 

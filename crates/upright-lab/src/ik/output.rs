@@ -5,7 +5,7 @@
 //! follow, and each tracked marker's error, m, NaN where missing).
 
 use crate::error::{IkError, Result};
-use crate::solve::IkResult;
+use crate::ik::solve::IkResult;
 use std::path::Path;
 use upright_sim::sto::StoTable;
 

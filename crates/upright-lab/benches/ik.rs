@@ -2,7 +2,7 @@
 //! frames, 31 markers, 23 coordinates): the median over repeats of reading the model,
 //! set-up and marker file, and of solving the trial.
 //!
-//!     cargo bench -p upright-ik --bench ik [-- REPEATS]
+//!     cargo bench -p upright-lab --bench ik [-- REPEATS]
 //!
 //! `tools/opensim-reference/bench_ik.py` times OpenSim 4.6's tool on the same trial side
 //! by side with `upright ik`.
@@ -10,8 +10,8 @@
 use std::path::PathBuf;
 use std::time::Instant;
 use upright_analysis::process::read_trc;
-use upright_ik::lsq::Options;
-use upright_ik::{frames_in, read_setup, solve_trial, IkProblem};
+use upright_lab::ik::{frames_in, read_setup, solve_trial, IkProblem};
+use upright_lab::lsq::Options;
 use upright_model::{read_file, ReadOptions};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -53,8 +53,17 @@ fn main() {
         solve_s.push((t2 - t1).as_secs_f64());
     }
     println!("Gait2354 walking trial IK, 73 frames, {iterations} iterations, median of {repeats}:");
-    println!("  read model, set-up and markers  {:8.2} ms", 1e3 * median(read_s.clone()));
-    println!("  solve                           {:8.2} ms", 1e3 * median(solve_s.clone()));
+    println!(
+        "  read model, set-up and markers  {:8.2} ms",
+        1e3 * median(read_s.clone())
+    );
+    println!(
+        "  solve                           {:8.2} ms",
+        1e3 * median(solve_s.clone())
+    );
     let total: Vec<f64> = read_s.iter().zip(&solve_s).map(|(a, b)| a + b).collect();
-    println!("  total                           {:8.2} ms", 1e3 * median(total));
+    println!(
+        "  total                           {:8.2} ms",
+        1e3 * median(total)
+    );
 }

@@ -1,0 +1,10 @@
+//! Lab data in: joint angles from marker trajectories (inverse kinematics, [`ik`]) and
+//! joint moments from those angles and measured ground reaction forces (inverse dynamics,
+//! [`id`]), each as OpenSim's tool of the same name poses it, reading OpenSim's set-up
+//! files as they are.
+
+pub mod error;
+pub mod ik;
+pub mod lsq;
+
+pub use error::{IkError, Result};
