@@ -9,6 +9,7 @@ mod choice;
 mod equilibrium;
 mod example;
 mod ik;
+mod inverse_dynamics;
 mod ioc;
 mod ioc_identifiability;
 mod model;
@@ -49,6 +50,9 @@ enum Command {
     /// Inverse kinematics of a marker trial (`.trc`), as OpenSim's InverseKinematicsTool
     /// poses it: ik.mot, marker_errors.sto, ik_summary.json.
     Ik(ik::IkArgs),
+    /// Inverse dynamics of a recorded motion with measured external loads (OpenSim's
+    /// InverseDynamicsTool problem): inverse_dynamics.sto, kinematics.sto.
+    InverseDynamics(inverse_dynamics::InverseDynamicsArgs),
     /// Inverse optimal control: recover objective weights from a study file (TOML).
     Ioc(ioc::IocArgs),
     /// Predict a motion from a study file: solution.sto, timeseries.csv, summary.json.
@@ -76,6 +80,7 @@ fn main() -> ExitCode {
         Command::Model(a) => model::run(&a),
         Command::Equilibrium(a) => equilibrium::run(&a),
         Command::Ik(a) => ik::run(&a),
+        Command::InverseDynamics(a) => inverse_dynamics::run(&a),
         Command::Ioc(a) => ioc::run(&a),
         Command::Process(a) => process::run(&a),
         Command::Predict(a) => predict::run(&a),

@@ -4,7 +4,9 @@
 //! files as they are.
 
 pub mod error;
+pub mod id;
 pub mod ik;
+pub mod loads;
 pub mod lsq;
 
 pub use error::{IkError, Result};

@@ -1,6 +1,6 @@
 //! Markers: points fixed on bodies that a motion-capture system tracks.
 
-use crate::dynamics::Kinematics;
+use crate::dynamics::{point_jacobian_full, reduce_vectors, Kinematics};
 use crate::math::Vec3;
 use crate::model::Model;
 use upright_scalar::Scalar;
@@ -34,30 +34,14 @@ pub fn marker_positions<S: Scalar>(model: &Model, kin: &Kinematics<S>) -> Vec<Ve
 /// velocities in `kin` (so exact, one kinematics pass). A coupled coordinate's share
 /// reaches its independent one through the coupler's slope.
 pub fn marker_jacobian(model: &Model, kin: &Kinematics<f64>) -> Vec<Vec<Vec3<f64>>> {
-    let nc = model.coordinates.len();
-    let mut full = vec![Vec3::zero(); nc];
-    let mut out = Vec::with_capacity(model.markers.len());
-    for m in &model.markers {
-        full.iter_mut().for_each(|v| *v = Vec3::zero());
-        let p = kin.bodies[m.body].point_position(m.location);
-        let mut b = m.body;
-        while let Some(j) = model.bodies[b].joint {
-            let joint = &model.joints[j];
-            let o = kin.joint_origin[j];
-            for &c in &joint.coordinates {
-                let (w, v) = kin.partials[c];
-                full[c] = v + w.cross(p - o);
-            }
-            b = joint.parent;
-        }
-        let mut row: Vec<Vec3<f64>> = model.dofs.iter().map(|&c| full[c]).collect();
-        for cp in &model.couplers {
-            if let Some(i) = model.dof_of[cp.independent] {
-                let slope = cp.function.eval(kin.state.q[cp.independent]).d1 * cp.scale;
-                row[i] += full[cp.dependent].scale_f(slope);
-            }
-        }
-        out.push(row);
-    }
-    out
+    let (mut linear, mut angular) = (Vec::new(), Vec::new());
+    model
+        .markers
+        .iter()
+        .map(|m| {
+            let p = kin.bodies[m.body].point_position(m.location);
+            point_jacobian_full(model, kin, m.body, p, &mut linear, &mut angular);
+            reduce_vectors(model, &kin.state.q, &linear)
+        })
+        .collect()
 }

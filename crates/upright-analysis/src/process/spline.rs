@@ -71,6 +71,15 @@ impl CubicSpline {
             + (3.0 * b * b - 1.0) * h * m1 / 6.0;
         (v, d)
     }
+
+    /// Second derivative at `x` (piecewise linear between the knots; the end intervals'
+    /// lines continued outside).
+    pub fn second(&self, x: f64) -> f64 {
+        let i = self.interval(x);
+        let h = self.t[i + 1] - self.t[i];
+        let (a, b) = ((self.t[i + 1] - x) / h, (x - self.t[i]) / h);
+        a * self.m[i] + b * self.m[i + 1]
+    }
 }
 
 #[cfg(test)]
@@ -86,6 +95,7 @@ mod tests {
             assert!((s.eval(t[k]).0 - y[k]).abs() < 1e-12);
         }
         for x in [0.3, 0.77, 1.21] {
+            assert!((s.second(x) + x.sin()).abs() < 2e-3, "{x}: {}", s.second(x));
             let (v, d) = s.eval(x);
             assert!((v - x.sin()).abs() < 1e-5, "{x}");
             assert!((d - x.cos()).abs() < 1e-3, "{x}: {d}");

@@ -12,6 +12,7 @@ mod contact;
 mod coupled;
 mod forward;
 mod inverse;
+mod jacobian;
 mod kinematics;
 mod mass_matrix;
 mod multipliers;
@@ -24,6 +25,7 @@ pub use forward::{forward_dynamics, solve_linear};
 pub use inverse::{
     inverse_dynamics, inverse_dynamics_full, inverse_dynamics_into, InverseDynamics,
 };
+pub use jacobian::{point_jacobian_full, reduce_vectors};
 pub use kinematics::{kinematics, kinematics_full, kinematics_into, BodyKinematics, Kinematics};
 pub use mass_matrix::{mass_matrix, mass_matrix_full};
 pub use multipliers::coupler_multipliers;
