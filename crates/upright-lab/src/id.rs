@@ -31,11 +31,13 @@ pub struct Motion {
 /// The generalised forces over time.
 #[derive(Clone, Debug)]
 pub struct IdResult {
-    /// Column names: `<coordinate>_moment` (rotational) or `_force` (the others).
+    /// Per coordinate (model order): `<coordinate>_moment` (rotational) or `_force` (the
+    /// others).
     pub names: Vec<String>,
     /// Times (s).
     pub time: Vec<f64>,
-    /// Per time, per coordinate (N·m or N).
+    /// Per time, per coordinate (N·m or N), in the model's coordinate order (parents
+    /// first: the mobility order OpenSim's ID tool writes its columns in).
     pub values: Vec<Vec<f64>>,
 }
 
@@ -217,13 +219,13 @@ pub fn id_table(r: &IdResult) -> StoTable<'static> {
 /// The kinematics the forces were computed from (`kinematics.sto`: per coordinate its
 /// value, `_speed` and `_acceleration`, rad or m).
 pub fn motion_table(model: &Model, m: &Motion) -> StoTable<'static> {
+    let order: Vec<usize> = (0..model.coordinates.len()).collect();
     let mut labels = Vec::new();
     for suffix in ["", "_speed", "_acceleration"] {
         labels.extend(
-            model
-                .coordinates
+            order
                 .iter()
-                .map(|c| format!("{}{suffix}", c.name)),
+                .map(|&c| format!("{}{suffix}", model.coordinates[c].name)),
         );
     }
     let rows = m
@@ -231,9 +233,9 @@ pub fn motion_table(model: &Model, m: &Motion) -> StoTable<'static> {
         .iter()
         .zip(&m.states)
         .map(|(&t, s)| {
-            let mut row = s.q.clone();
-            row.extend(&s.qd);
-            row.extend(&s.qdd);
+            let mut row: Vec<f64> = order.iter().map(|&c| s.q[c]).collect();
+            row.extend(order.iter().map(|&c| s.qd[c]));
+            row.extend(order.iter().map(|&c| s.qdd[c]));
             (t, row)
         })
         .collect();

@@ -66,6 +66,9 @@ pub struct Model {
     pub wrap_objects: Vec<WrapObject>,
     /// Markers of the `MarkerSet`.
     pub markers: Vec<Marker>,
+    /// Indices into [`Model::coordinates`] in the order the file lists them (OpenSim's
+    /// `CoordinateSet` order, which its tools write columns in).
+    pub coordinate_file_order: Vec<usize>,
     /// Elements skipped by the reader.
     pub skipped: Vec<SkippedElement>,
     /// Friction model used by every contact pair.

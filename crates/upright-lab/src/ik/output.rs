@@ -1,5 +1,5 @@
 //! Writing a trial's inverse kinematics in OpenSim's layouts: the motion (`ik.mot`,
-//! angles in degrees, `inDegrees=yes`) and the marker errors (`marker_errors.sto`: per
+//! angles in degrees, `inDegrees=yes`, coordinates in the model file's order) and the marker errors (`marker_errors.sto`: per
 //! frame OpenSim's `total_squared_error`, `marker_error_RMS`, `marker_error_max`, then
 //! which marker has the largest error, its index among the per-marker columns that
 //! follow, and each tracked marker's error, m, NaN where missing).
@@ -15,18 +15,28 @@ pub fn motion_table(r: &IkResult) -> StoTable<'static> {
         .frames
         .iter()
         .map(|f| {
-            let row =
-                f.q.iter()
-                    .zip(&r.rotational)
-                    .map(|(&v, &rot)| if rot { v.to_degrees() } else { v })
-                    .collect();
+            let row = r
+                .column_order
+                .iter()
+                .map(|&c| {
+                    if r.rotational[c] {
+                        f.q[c].to_degrees()
+                    } else {
+                        f.q[c]
+                    }
+                })
+                .collect();
             (f.time, row)
         })
         .collect();
     StoTable {
         name: "Coordinates",
         header: Vec::new(),
-        labels: r.coordinates.clone(),
+        labels: r
+            .column_order
+            .iter()
+            .map(|&c| r.coordinates[c].clone())
+            .collect(),
         rows,
         in_degrees: true,
     }

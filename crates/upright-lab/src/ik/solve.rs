@@ -53,6 +53,8 @@ pub struct IkResult {
     pub coordinates: Vec<String>,
     /// Whether each coordinate is an angle (written in degrees).
     pub rotational: Vec<bool>,
+    /// The order to write the coordinates in: the model file's (OpenSim's).
+    pub column_order: Vec<usize>,
     /// Tracked marker names.
     pub markers: Vec<String>,
     /// The solved frames.
@@ -119,6 +121,7 @@ pub fn solve_trial(
             .iter()
             .map(|c| c.motion == upright_model::coordinate::MotionType::Rotational)
             .collect(),
+        column_order: model.coordinate_file_order.clone(),
         markers: problem.markers.iter().map(|m| m.name.clone()).collect(),
         frames: out,
         missing,

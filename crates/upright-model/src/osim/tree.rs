@@ -173,6 +173,12 @@ pub(crate) fn build<'a, 'input>(
         }
         bodies.push(body);
     }
+    // OpenSim's CoordinateSet order: joints as the file lists them.
+    let coordinate_file_order: Vec<usize> = raw_joints
+        .iter()
+        .flat_map(|rj| rj.coordinates.iter())
+        .filter_map(|c| coordinates.iter().position(|o| o.name == c.name))
+        .collect();
     let gravity = ctx.vec3_or(model, "gravity", DEFAULT_GRAVITY)?;
     // Wrap objects on ground and bodies.
     let mut wrap_objects = Vec::new();
@@ -270,6 +276,7 @@ pub(crate) fn build<'a, 'input>(
         muscles,
         wrap_objects,
         markers,
+        coordinate_file_order,
         skipped: std::mem::take(&mut ctx.skipped),
         friction: FrictionModel::default(),
         dofs: Vec::new(),
