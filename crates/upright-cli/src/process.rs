@@ -4,7 +4,9 @@ use crate::CliError;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use upright_analysis::process::{process_trials, read_table, ProcessSettings};
+use upright_analysis::process::{process_trials, read_table, ProcessSettings, Table};
+use upright_model::coordinate::MotionType;
+use upright_model::{read_file, Model, ReadOptions};
 
 /// Arguments of `upright process`.
 #[derive(Debug, Args)]
@@ -27,6 +29,12 @@ pub struct ProcessArgs {
     /// The angles are in radians (default: the `inDegrees` header, degrees for CSV).
     #[arg(long)]
     pub radians: bool,
+    /// The model the motion files are of (e.g. `upright ik`'s `ik.mot`): its coordinates
+    /// are named as predictions name them (`<coordinate>_deg` for angles, in degrees;
+    /// `<coordinate>_m` for the others), so that the result feeds `upright validate` and
+    /// `upright report --experiment`.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
 }
 
 /// Runs `upright process`.
@@ -38,15 +46,36 @@ pub fn run(args: &ProcessArgs) -> Result<ExitCode, CliError> {
     {
         return Err("--cutoff and --threshold must be greater than zero".into());
     }
+    let model = args
+        .model
+        .as_ref()
+        .map(|p| {
+            read_file(
+                p,
+                ReadOptions {
+                    skip_unsupported: true,
+                },
+            )
+        })
+        .transpose()?;
     let mut tables = Vec::new();
     for f in &args.files {
-        tables.push((f.display().to_string(), read_table(f)?));
+        let mut table = read_table(f)?;
+        if let Some(m) = &model {
+            let degrees = !args.radians && table.in_degrees.unwrap_or(true);
+            name_as_predictions(m, &mut table, degrees);
+        }
+        tables.push((f.display().to_string(), table));
     }
     let settings = ProcessSettings {
         cutoff_hz: args.cutoff,
         threshold_deg_per_s: args.threshold,
         points: args.points,
-        degrees: args.radians.then_some(false),
+        degrees: if model.is_some() {
+            Some(true)
+        } else {
+            args.radians.then_some(false)
+        },
         cut: None,
     };
     let (trials, summary) = process_trials(&tables, &settings)?;
@@ -79,4 +108,24 @@ pub fn run(args: &ProcessArgs) -> Result<ExitCode, CliError> {
         processed.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Renames the columns of `table` that are coordinates of `model` as predictions'
+/// `timeseries.csv` names them (`<coordinate>_deg`, angles converted to degrees when the
+/// file has radians; `<coordinate>_m` for the others); other columns keep their names.
+fn name_as_predictions(model: &Model, table: &mut Table, degrees: bool) {
+    for (name, col) in table.names.iter_mut().zip(table.columns.iter_mut()) {
+        let Some(c) = model.coordinate_index(name) else {
+            continue;
+        };
+        if model.coordinates[c].motion == MotionType::Rotational {
+            if !degrees {
+                col.iter_mut().for_each(|v| *v = v.to_degrees());
+            }
+            *name = format!("{name}_deg");
+        } else {
+            *name = format!("{name}_m");
+        }
+    }
+    table.in_degrees = Some(true);
 }

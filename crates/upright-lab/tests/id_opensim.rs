@@ -93,7 +93,10 @@ fn the_whole_pipeline_is_near_opensims_tool() {
     let ours = inverse_dynamics_of(&model, &motion, Some(&loads)).unwrap();
     let tool = fixture("id/id_tool.sto");
     let written = upright_lab::id::id_table(&ours);
-    assert_eq!(written.labels, tool.names, "OpenSim's ID columns, in its order");
+    assert_eq!(
+        written.labels, tool.names,
+        "OpenSim's ID columns, in its order"
+    );
     // Away from the trial's ends (where the two filters' padding differs), OpenSim's tool
     // and upright's pipeline give the same joint moments to a few percent of their range.
     for name in [

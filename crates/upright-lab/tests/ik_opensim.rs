@@ -58,7 +58,10 @@ fn walking_trial_matches_opensim() {
     let theirs = fixture("subject01_walk1_ik.mot");
     assert_eq!(theirs.in_degrees, Some(true));
     let written = upright_lab::ik::output::motion_table(&r);
-    assert_eq!(written.labels, theirs.names, "ik.mot has OpenSim's columns, in its order");
+    assert_eq!(
+        written.labels, theirs.names,
+        "ik.mot has OpenSim's columns, in its order"
+    );
     assert_eq!(theirs.time.len(), r.frames.len());
     let mut worst = (0.0, String::new());
     for (c, name) in r.coordinates.iter().enumerate() {
