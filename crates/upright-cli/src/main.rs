@@ -21,6 +21,7 @@ mod process;
 mod report;
 mod static_posture;
 mod sweep;
+mod sweep_slurm;
 mod validate;
 
 use clap::{Parser, Subcommand};

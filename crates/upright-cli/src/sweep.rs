@@ -2,14 +2,17 @@
 //! with `sweep.csv` and `sweep.md` tabulating the peaks (the seed's table 3.4 layout).
 
 use crate::predict::read_study;
+use crate::sweep_slurm::{member_states, submit, MemberState, SlurmPlan};
 use crate::CliError;
 use clap::Args;
+use std::path::Path;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 use upright_study::study::{Quantity, PARAMETERS};
 use upright_study::sweep_run::{
-    member_dir, polish_sweep, read_results, run_sweep, Member, SweepEvent,
+    member_dir, polish_sweep, read_existing, read_results, run_member, run_sweep, Member,
+    MemberResult, SweepEvent,
 };
 use upright_study::sweep_table::{sweep_csv, sweep_md};
 
@@ -17,11 +20,12 @@ use upright_study::sweep_table::{sweep_csv, sweep_md};
 #[derive(Debug, Args)]
 #[command(after_help = format!("Parameters a sweep accepts: {PARAMETERS}"))]
 pub struct SweepArgs {
-    /// The study file (TOML) with a [sweep] section, or any prediction study with --set.
+    /// The study file (TOML) with a [sweep] section, or any prediction study with --set;
+    /// with --status, the sweep's folder.
     pub study: PathBuf,
     /// Output folder (created): one folder per member, sweep.csv, sweep.md.
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "status")]
+    pub out: Option<PathBuf>,
     /// A swept parameter and its values, e.g. `prosthesis.stiffness=400,600,800,1000`
     /// (repeat for more parameters, each with as many values); replaces the study's
     /// [sweep] section.
@@ -41,6 +45,46 @@ pub struct SweepArgs {
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
+    /// Solve this member alone (index from 0, in the sweep's order) from its own starts,
+    /// unless its folder is complete (what each task of a --slurm array runs).
+    #[arg(long, conflicts_with_all = ["collect", "slurm"])]
+    pub member: Option<usize>,
+    /// Build the tables from the members that exist (listing the missing ones); when
+    /// all exist, polish first as a local sweep does.
+    #[arg(long, conflicts_with = "slurm")]
+    pub collect: bool,
+    /// Run the sweep as a SLURM job array (DIR/slurm/sweep.sbatch, one task per member or
+    /// per --members-per-task) with a collection job after it (DIR/slurm/collect.sbatch).
+    #[arg(long)]
+    pub slurm: bool,
+    /// --slurm: the partition.
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// --slurm: the time limit of each task (HH:MM:SS).
+    #[arg(long, requires = "slurm")]
+    pub time: Option<String>,
+    /// --slurm: cores per task (also the collection job's --jobs).
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    pub cpus_per_task: usize,
+    /// --slurm: at most this many tasks at once.
+    #[arg(long, requires = "slurm")]
+    pub array_max: Option<usize>,
+    /// --slurm: members solved one after the other by each task.
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    pub members_per_task: usize,
+    /// --slurm: write and print the scripts, submit nothing.
+    #[arg(long, requires = "slurm")]
+    pub dry_run: bool,
+    /// --slurm: submit only the members without a complete folder.
+    #[arg(long, requires = "slurm")]
+    pub resume: bool,
+    /// --slurm: the command that runs upright on the cluster's nodes.
+    #[arg(long, default_value = "upright", requires = "slurm")]
+    pub command: String,
+    /// Report each member of a submitted sweep (the positional argument is its folder):
+    /// finished, running, pending, failed (from `squeue` and the folders).
+    #[arg(long)]
+    pub status: bool,
 }
 
 /// The members from `--set` options.
@@ -74,6 +118,10 @@ fn members_from_set(set: &[String]) -> Result<Vec<Member>, CliError> {
 
 /// Runs `upright sweep`.
 pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
+    if args.status {
+        return status(&args.study);
+    }
+    let out = args.out.clone().ok_or("--out DIR is needed")?;
     let study = read_study(&args.study, args.intervals)?;
     let members = if args.set.is_empty() {
         study
@@ -96,6 +144,9 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
     let begin = Instant::now();
     let quiet = args.quiet;
     let names: Vec<String> = members.iter().map(member_dir).collect();
+    if args.slurm {
+        return slurm(args, &out, &members, &names);
+    }
     let report = |e: &SweepEvent| {
         if quiet {
             return;
@@ -144,37 +195,153 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, CliError> {
             ),
         }
     };
-    let mut results = run_sweep(&study, &members, &args.out, jobs, &report)?;
+    if let Some(i) = args.member {
+        let r = run_member(&study, &members, &out, i, &report)?;
+        println!(
+            "member {i} ({}): {}, objective {:.6}, in {}",
+            names.get(i).map_or("", |s| s.as_str()),
+            r.summary.status,
+            r.summary.objective,
+            r.dir.display()
+        );
+        return Ok(if r.summary.converged {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        });
+    }
+    let mut results = if args.collect {
+        let (done, missing) = read_existing(&members, &out)?;
+        if !missing.is_empty() {
+            let list: Vec<&str> = missing.iter().map(|&i| names[i].as_str()).collect();
+            eprintln!(
+                "collect: {} of {} members missing (not polished): {}",
+                missing.len(),
+                members.len(),
+                list.join(", ")
+            );
+            write_tables(args, &out, &done)?;
+            return Ok(ExitCode::from(1));
+        }
+        done
+    } else {
+        run_sweep(&study, &members, &out, jobs, &report)?
+    };
     if args.polish_rounds > 0 {
-        let n = polish_sweep(
-            &study,
-            &members,
-            &args.out,
-            jobs,
-            args.polish_rounds,
-            &report,
-        )?;
+        let n = polish_sweep(&study, &members, &out, jobs, args.polish_rounds, &report)?;
         if !quiet {
             eprintln!("polish: {n} member solutions improved");
         }
-        results = read_results(&members, &args.out)?;
+        results = read_results(&members, &out)?;
     }
-    let csv = sweep_csv(&results);
-    std::fs::write(args.out.join("sweep.csv"), &csv)
-        .map_err(|e| format!("{}: {e}", args.out.join("sweep.csv").display()))?;
-    let title = format!("Sweep of {}", args.study.display());
-    let md = sweep_md(&title, &results);
-    std::fs::write(args.out.join("sweep.md"), &md)
-        .map_err(|e| format!("{}: {e}", args.out.join("sweep.md").display()))?;
+    let md = write_tables(args, &out, &results)?;
     println!("{md}");
     println!(
         "{} members in {:.1} s; written: {}",
         results.len(),
         begin.elapsed().as_secs_f64(),
-        args.out.display()
+        out.display()
     );
     let all = results.iter().all(|r| r.summary.converged);
     Ok(if all {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// Writes `sweep.csv` and `sweep.md` of `results`; returns the markdown.
+fn write_tables(
+    args: &SweepArgs,
+    out: &Path,
+    results: &[MemberResult],
+) -> Result<String, CliError> {
+    let csv = sweep_csv(results);
+    std::fs::write(out.join("sweep.csv"), &csv)
+        .map_err(|e| format!("{}: {e}", out.join("sweep.csv").display()))?;
+    let title = format!("Sweep of {}", args.study.display());
+    let md = sweep_md(&title, results);
+    std::fs::write(out.join("sweep.md"), &md)
+        .map_err(|e| format!("{}: {e}", out.join("sweep.md").display()))?;
+    Ok(md)
+}
+
+/// `--slurm`: writes the job scripts and submits them (see `sweep_slurm`).
+fn slurm(
+    args: &SweepArgs,
+    out: &Path,
+    members: &[Member],
+    names: &[String],
+) -> Result<ExitCode, CliError> {
+    if args.cpus_per_task == 0 || args.members_per_task == 0 || args.array_max == Some(0) {
+        return Err(
+            "--cpus-per-task, --members-per-task and --array-max must be at least 1".into(),
+        );
+    }
+    let todo: Vec<usize> = if args.resume {
+        (0..members.len())
+            .filter(|&i| !out.join(&names[i]).join("summary.json").exists())
+            .collect()
+    } else {
+        (0..members.len()).collect()
+    };
+    if todo.is_empty() {
+        println!(
+            "--resume: every member of {} is complete; nothing to submit",
+            out.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut member_args = Vec::new();
+    for s in &args.set {
+        member_args.push("--set".to_string());
+        member_args.push(s.clone());
+    }
+    if let Some(n) = args.intervals {
+        member_args.push("--intervals".to_string());
+        member_args.push(n.to_string());
+    }
+    let plan = SlurmPlan {
+        command: &args.command,
+        study: &args.study,
+        out,
+        member_args,
+        polish_rounds: args.polish_rounds,
+        partition: args.partition.as_deref(),
+        time: args.time.as_deref(),
+        cpus_per_task: args.cpus_per_task,
+        array_max: args.array_max,
+        members_per_task: args.members_per_task,
+    };
+    print!("{}", submit(&plan, names, &todo, args.dry_run)?);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--status`: every member's state.
+fn status(dir: &Path) -> Result<ExitCode, CliError> {
+    let (names, states) = member_states(dir)?;
+    let count = |s: MemberState| states.iter().filter(|x| **x == s).count();
+    for (n, s) in names.iter().zip(&states) {
+        let word = match s {
+            MemberState::Finished => "finished",
+            MemberState::Running => "running",
+            MemberState::Pending => "pending",
+            MemberState::Failed => "failed (no longer queued, no complete folder)",
+            MemberState::NotSubmitted => "not submitted",
+        };
+        println!("{n:<40} {word}");
+    }
+    println!(
+        "{} members: {} finished, {} running, {} pending, {} failed, {} not submitted",
+        names.len(),
+        count(MemberState::Finished),
+        count(MemberState::Running),
+        count(MemberState::Pending),
+        count(MemberState::Failed),
+        count(MemberState::NotSubmitted)
+    );
+    let complete = count(MemberState::Finished) == names.len();
+    Ok(if complete {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

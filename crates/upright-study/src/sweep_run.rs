@@ -323,6 +323,86 @@ pub fn run_sweep(
     read_results(members, out)
 }
 
+/// Solves member `i` alone into `out/<member_dir>/` from its own starts, as
+/// [`run_sweep`] does for each member, unless its folder is complete; returns its result.
+/// It touches only member `i`'s folders (its staging folder included), so tasks of one
+/// sweep may run it for different members at once (a cluster's job array).
+pub fn run_member(
+    study: &Study,
+    members: &[Member],
+    out: &Path,
+    i: usize,
+    report: &(dyn Fn(&SweepEvent) + Sync),
+) -> Result<MemberResult, String> {
+    let m = members.get(i).ok_or_else(|| {
+        format!(
+            "member {i}: the sweep has {} members (0 to {})",
+            members.len(),
+            members.len().saturating_sub(1)
+        )
+    })?;
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+    prepare_check(study, m)?;
+    let dir = out.join(member_dir(m));
+    if dir.join("summary.json").exists() {
+        report(&SweepEvent::Skipped { index: i });
+    } else {
+        let staged = staging_dir(out, m);
+        if staged.exists() {
+            std::fs::remove_dir_all(&staged)
+                .map_err(|e| format!("{}: cannot remove: {e}", staged.display()))?;
+        }
+        // A member solved anew invalidates earlier polishing.
+        let _ = std::fs::remove_file(out.join("polish.json"));
+        report(&SweepEvent::Started { index: i });
+        let t = Instant::now();
+        let mut progress = member_progress(i, report);
+        let p = prepare(study, m)?;
+        let sol = solve_own(&p, &mut progress)?;
+        write_results(&staged, &p, &sol)?;
+        commit_member(&staged, &dir)?;
+        report(&SweepEvent::Finished {
+            index: i,
+            status: sol.status,
+            iterations: sol.iterations,
+            seconds: t.elapsed().as_secs_f64(),
+            done: 1,
+            total: 1,
+            seconds_left: 0.0,
+        });
+    }
+    Ok(MemberResult {
+        member: m.clone(),
+        dir: dir.clone(),
+        summary: Summary::read(&dir.join("summary.json")).map_err(|e| e.to_string())?,
+    })
+}
+
+/// The members of `members` whose folders in `out` are complete, and the indices of
+/// those that are not.
+pub fn read_existing(
+    members: &[Member],
+    out: &Path,
+) -> Result<(Vec<MemberResult>, Vec<usize>), String> {
+    let mut done = Vec::new();
+    let mut missing = Vec::new();
+    for (i, m) in members.iter().enumerate() {
+        let dir = out.join(member_dir(m));
+        let path = dir.join("summary.json");
+        if path.exists() {
+            let summary = Summary::read(&path).map_err(|e| e.to_string())?;
+            done.push(MemberResult {
+                member: m.clone(),
+                dir,
+                summary,
+            });
+        } else {
+            missing.push(i);
+        }
+    }
+    Ok((done, missing))
+}
+
 /// Applies a member's parameters and checks the study, without solving anything.
 fn prepare_check(study: &Study, member: &Member) -> Result<(), String> {
     let mut s = study.clone();
