@@ -15,7 +15,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use upright_ioc::bilevel::{run as run_bilevel, BilevelResult, LowerLevel};
+use upright_ioc::bilevel::{run as run_bilevel, run_with, BilevelResult, LowerLevel};
 use upright_ioc::general::{weight_error, GeneralCase};
 use upright_ioc::study::{GeneralStudy, UpperLevel};
 use upright_ioc::OptimizerKind;
@@ -56,6 +56,28 @@ pub struct IocArgs {
     /// study's true weights, for example at a run's recovered weights.
     #[arg(long, value_delimiter = ',', requires = "identifiability")]
     at: Option<Vec<f64>>,
+    /// Run each batch of lower-level solves as a SLURM job array (the upper level runs
+    /// here, waits on each array and appends to the history; restartable).
+    #[arg(long, conflicts_with = "identifiability")]
+    slurm: bool,
+    /// --slurm: the partition.
+    #[arg(long, requires = "slurm")]
+    partition: Option<String>,
+    /// --slurm: the time limit of each task (HH:MM:SS).
+    #[arg(long, requires = "slurm")]
+    time: Option<String>,
+    /// --slurm: cores per task.
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    cpus_per_task: usize,
+    /// --slurm: the command that runs upright on the cluster's nodes.
+    #[arg(long, default_value = "upright", requires = "slurm")]
+    command: String,
+    /// Solve one entry of a batch file that `--slurm` wrote (what each array task runs).
+    #[arg(long, requires = "task", hide = true)]
+    evaluate: Option<PathBuf>,
+    /// The entry of `--evaluate` (the array task's index).
+    #[arg(long, requires = "evaluate", hide = true)]
+    task: Option<usize>,
 }
 
 /// Reads and checks a study file; errors name the file (and, from the TOML reader, the
@@ -325,6 +347,16 @@ fn identifiability(args: &IocArgs, probe: &Probe<'_>) -> Result<ExitCode, CliErr
 
 /// The bilevel loop over the seeds of `c`, and every file it writes.
 fn run_case<L: LowerLevel>(args: &IocArgs, c: &Case<'_, L>) -> Result<ExitCode, CliError> {
+    if let (Some(batch), Some(task)) = (&args.evaluate, args.task) {
+        crate::ioc_slurm::evaluate(c.lower, batch, task)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    if args.slurm {
+        crate::sweep_slurm::require("sbatch")?;
+        if args.cpus_per_task == 0 {
+            return Err("--cpus-per-task must be at least 1".into());
+        }
+    }
     let kind = args.optimizer;
     let optimizer = kind.unwrap_or(c.upper.upper.optimizer);
     let truth = c.truth.clone();
@@ -353,8 +385,21 @@ fn run_case<L: LowerLevel>(args: &IocArgs, c: &Case<'_, L>) -> Result<ExitCode, 
         settings.progress = !args.quiet;
         settings.label = format!("seed {seed}: ");
         let hist = history_of(seed);
-        let result = run_bilevel(case, &settings, Some(&hist))
-            .map_err(|e| format!("history {}: {e}", hist.display()))?;
+        let result = if args.slurm {
+            let runner = crate::ioc_slurm::SlurmRunner {
+                command: &args.command,
+                study: &args.study,
+                out: &args.out,
+                history: hist.clone(),
+                partition: args.partition.as_deref(),
+                time: args.time.as_deref(),
+                cpus_per_task: args.cpus_per_task,
+            };
+            run_with(case, &settings, Some(&hist), &runner)
+        } else {
+            run_bilevel(case, &settings, Some(&hist))
+        }
+        .map_err(|e| format!("history {}: {e}", hist.display()))?;
         let error = weight_error(&result.best_weights, &truth);
         if !args.quiet {
             eprintln!(

@@ -12,6 +12,7 @@ mod ik;
 mod inverse_dynamics;
 mod ioc;
 mod ioc_identifiability;
+mod ioc_slurm;
 mod model;
 mod pipe;
 mod png;

@@ -228,17 +228,20 @@ pub fn warm_folder(history: &Path) -> std::path::PathBuf {
     history.with_extension("warm")
 }
 
-fn warm_file(history: &Path, index: usize) -> std::path::PathBuf {
+/// File of evaluation `index`'s warm start beside `history`.
+pub fn warm_file(history: &Path, index: usize) -> std::path::PathBuf {
     warm_folder(history).join(format!("{index:06}.json"))
 }
 
-fn save_warm<W: serde::Serialize>(history: &Path, index: usize, w: &W) -> std::io::Result<()> {
+/// Saves evaluation `index`'s warm start beside `history`.
+pub fn save_warm<W: serde::Serialize>(history: &Path, index: usize, w: &W) -> std::io::Result<()> {
     std::fs::create_dir_all(warm_folder(history))?;
     let text = serde_json::to_string(w).map_err(std::io::Error::other)?;
     std::fs::write(warm_file(history, index), text)
 }
 
-fn load_warm<W: serde::de::DeserializeOwned>(history: &Path, index: usize) -> Option<W> {
+/// Evaluation `index`'s warm start saved beside `history`, if any.
+pub fn load_warm<W: serde::de::DeserializeOwned>(history: &Path, index: usize) -> Option<W> {
     let text = std::fs::read_to_string(warm_file(history, index)).ok()?;
     serde_json::from_str(&text).ok()
 }
@@ -251,12 +254,24 @@ pub fn run<L: LowerLevel>(
     settings: &BilevelSettings,
     history: Option<&Path>,
 ) -> std::io::Result<BilevelResult> {
+    run_with(lower, settings, history, &crate::batch::Threads)
+}
+
+/// [`run`] with the batches' solves run by `runner` (e.g. a cluster's job array): the
+/// same evaluations whoever runs them.
+pub fn run_with<L: LowerLevel>(
+    lower: &L,
+    settings: &BilevelSettings,
+    history: Option<&Path>,
+    runner: &dyn crate::batch::BatchRunner<L>,
+) -> std::io::Result<BilevelResult> {
     let start = Instant::now();
     let d = lower.num_weights();
     let mut bo = settings.optimizer.build(d - 1, settings.seed);
     let done = history.map(|p| read_history(p, d)).unwrap_or_default();
     let mut evaluations: Vec<Evaluation> = Vec::new();
-    let mut warm: Vec<(Vec<f64>, L::Warm)> = Vec::new();
+    // Warm starts of finished solves: weights, data, history index.
+    let mut warm: Vec<(Vec<f64>, L::Warm, usize)> = Vec::new();
     // Replay: the optimiser proposes the same points for the same seed and data.
     let mut replay = done.into_iter();
     while evaluations.len() < settings.budget {
@@ -302,24 +317,27 @@ pub fn run<L: LowerLevel>(
             }
         }
         let pending: Vec<usize> = (0..q).filter(|&i| results[i].is_none()).collect();
-        let outcomes: Vec<(usize, LowerOutcome<L::Warm>, f64)> = std::thread::scope(|s| {
-            let handles: Vec<_> = pending
-                .iter()
-                .map(|&i| {
-                    let w = &weights[i];
-                    let near = warm
-                        .iter()
-                        .min_by(|a, b| distance(&a.0, w).total_cmp(&distance(&b.0, w)))
-                        .map(|p| &p.1);
-                    s.spawn(move || {
-                        let t = Instant::now();
-                        let o = lower.solve(w, near);
-                        (i, o, t.elapsed().as_secs_f64())
-                    })
-                })
-                .collect();
-            handles.into_iter().filter_map(|h| h.join().ok()).collect()
-        });
+        let jobs: Vec<crate::batch::BatchJob<'_, L::Warm>> = pending
+            .iter()
+            .map(|&i| {
+                let w = &weights[i];
+                let near = warm
+                    .iter()
+                    .min_by(|a, b| distance(&a.0, w).total_cmp(&distance(&b.0, w)));
+                crate::batch::BatchJob {
+                    index: first + i,
+                    weights: w,
+                    warm: near.map(|p| &p.1),
+                    warm_index: near.map(|p| p.2),
+                }
+            })
+            .collect();
+        let solved = runner.run(lower, &jobs)?;
+        let outcomes: Vec<(usize, LowerOutcome<L::Warm>, f64)> = pending
+            .iter()
+            .zip(solved)
+            .map(|(&i, (o, secs))| (i, o, secs))
+            .collect();
         for (i, o, secs) in outcomes {
             let e = Evaluation {
                 weights: weights[i].clone(),
@@ -340,7 +358,7 @@ pub fn run<L: LowerLevel>(
         }
         for (i, w) in batch_warm.into_iter().enumerate() {
             if let Some(w) = w {
-                warm.push((weights[i].clone(), w));
+                warm.push((weights[i].clone(), w, first + i));
             }
         }
         for (i, r) in results.into_iter().enumerate() {

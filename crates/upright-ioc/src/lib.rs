@@ -19,6 +19,7 @@
 
 pub mod acquisition;
 pub mod ask_tell;
+pub mod batch;
 mod bayes;
 pub mod bilevel;
 pub mod design;
