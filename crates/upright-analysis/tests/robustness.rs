@@ -83,25 +83,27 @@ fn head(text: &str, lines: usize) -> String {
     text.lines().take(lines).collect::<Vec<_>>().join("\n")
 }
 
-#[test]
-fn mutated_marker_files_do_not_panic() {
-    let Some(text) = shared("subject01_walk1.trc") else {
-        return;
-    };
-    let text = head(&text, 30);
-    assert!(parse_trc(&text, "t.trc").is_ok());
-    let mut rng = Rng(0x7472_6300);
+/// Parses 3000 truncated or mutated copies of `text` with `parse`; each must give a
+/// value or an error starting with the file name `file`, and both must occur.
+fn survives<T, E: std::fmt::Display>(
+    text: &str,
+    file: &str,
+    seed: u64,
+    parse: impl Fn(&str) -> Result<T, E>,
+) {
+    assert!(parse(text).is_ok(), "the unmutated copy parses");
+    let mut rng = Rng(seed);
     let (mut accepted, mut refused) = (0, 0);
     for k in 0..3000 {
         let t = if k % 10 == 0 {
             text[..rng.below(text.len())].to_string()
         } else {
-            mutate(&mut rng, &text)
+            mutate(&mut rng, text)
         };
-        match parse_trc(&t, "t.trc") {
+        match parse(&t) {
             Ok(_) => accepted += 1,
             Err(e) => {
-                assert!(e.to_string().starts_with("t.trc:"), "{e}");
+                assert!(e.to_string().starts_with(file), "{e}");
                 refused += 1;
             }
         }
@@ -113,30 +115,21 @@ fn mutated_marker_files_do_not_panic() {
 }
 
 #[test]
+fn mutated_marker_files_do_not_panic() {
+    let Some(text) = shared("subject01_walk1.trc") else {
+        return;
+    };
+    survives(&head(&text, 30), "t.trc:", 0x7472_6300, |t| {
+        parse_trc(t, "t.trc")
+    });
+}
+
+#[test]
 fn mutated_force_files_do_not_panic() {
     let Some(text) = shared("subject01_walk1_grf.mot") else {
         return;
     };
-    let text = head(&text, 40);
-    assert!(parse_table(&text, "g.mot").is_ok());
-    let mut rng = Rng(0x6d6f_7400);
-    let (mut accepted, mut refused) = (0, 0);
-    for k in 0..3000 {
-        let t = if k % 10 == 0 {
-            text[..rng.below(text.len())].to_string()
-        } else {
-            mutate(&mut rng, &text)
-        };
-        match parse_table(&t, "g.mot") {
-            Ok(_) => accepted += 1,
-            Err(e) => {
-                assert!(e.to_string().starts_with("g.mot"), "{e}");
-                refused += 1;
-            }
-        }
-    }
-    assert!(
-        accepted > 0 && refused > 0,
-        "{accepted} accepted, {refused} refused"
-    );
+    survives(&head(&text, 40), "g.mot", 0x6d6f_7400, |t| {
+        parse_table(t, "g.mot")
+    });
 }

@@ -352,7 +352,7 @@ fn run_case<L: LowerLevel>(args: &IocArgs, c: &Case<'_, L>) -> Result<ExitCode, 
         return Ok(ExitCode::SUCCESS);
     }
     if args.slurm {
-        crate::sweep_slurm::require("sbatch")?;
+        crate::slurm::require("sbatch")?;
         if args.cpus_per_task == 0 {
             return Err("--cpus-per-task must be at least 1".into());
         }

@@ -11,11 +11,10 @@
 //! appends them to the history as a local run does; a driver killed while waiting,
 //! restarted, reuses every result file already there and submits only the rest.
 
+use crate::slurm::{quote, sbatch, wait};
 use crate::CliError;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::Duration;
 use upright_ioc::batch::{BatchJob, BatchRunner};
 use upright_ioc::bilevel::{load_warm, save_warm, LowerLevel, LowerOutcome, LowerStatus};
 
@@ -78,16 +77,6 @@ fn io(e: impl std::fmt::Display) -> std::io::Error {
     std::io::Error::other(e.to_string())
 }
 
-fn quote(s: &str) -> String {
-    if !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_./=,:+%@".contains(c))
-    {
-        return s.to_string();
-    }
-    format!("'{}'", s.replace('\'', "'\\''"))
-}
-
 impl SlurmRunner<'_> {
     /// The array script for the batch file `batch` with `n` tasks.
     pub fn script(&self, batch: &Path, n: usize) -> String {
@@ -114,20 +103,6 @@ impl SlurmRunner<'_> {
             quote(&batch.to_string_lossy())
         );
         s
-    }
-}
-
-fn wait(job: &str) -> std::io::Result<()> {
-    loop {
-        let o = Command::new("squeue")
-            .args(["-h", "-j", job])
-            .output()
-            .map_err(|e| io(format!("squeue: {e}")))?;
-        // squeue fails once it no longer knows the job: it has left the queue.
-        if !o.status.success() || String::from_utf8_lossy(&o.stdout).trim().is_empty() {
-            return Ok(());
-        }
-        std::thread::sleep(Duration::from_millis(300));
     }
 }
 
@@ -161,25 +136,8 @@ impl<L: LowerLevel> BatchRunner<L> for SlurmRunner<'_> {
             let script = dir.join(format!("batch-{first:06}.sbatch"));
             std::fs::write(&script, self.script(&batch, entries.len()))
                 .map_err(|e| io(format!("{}: {e}", script.display())))?;
-            let o = Command::new("sbatch")
-                .arg("--parsable")
-                .arg(&script)
-                .output()
-                .map_err(|e| io(format!("sbatch: {e}")))?;
-            if !o.status.success() {
-                return Err(io(format!(
-                    "sbatch {} failed: {}",
-                    script.display(),
-                    String::from_utf8_lossy(&o.stderr).trim()
-                )));
-            }
-            let id = String::from_utf8_lossy(&o.stdout)
-                .trim()
-                .split(';')
-                .next()
-                .unwrap_or("")
-                .to_string();
-            wait(&id)?;
+            let id = sbatch(&[], &script).map_err(io)?;
+            wait(&id).map_err(io)?;
         }
         Ok(jobs
             .iter()

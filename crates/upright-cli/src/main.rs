@@ -20,6 +20,7 @@ mod predict;
 mod print;
 mod process;
 mod report;
+mod slurm;
 mod static_posture;
 mod sweep;
 mod sweep_slurm;

@@ -10,6 +10,7 @@
 //! user passed (study, folder, options, the command to run), no path or host of the
 //! machine that wrote them.
 
+use crate::slurm::{quote, require, sbatch};
 use crate::CliError;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -37,17 +38,6 @@ pub struct SlurmPlan<'a> {
     pub array_max: Option<usize>,
     /// Members per task.
     pub members_per_task: usize,
-}
-
-/// Single-quotes `s` for a POSIX shell.
-fn quote(s: &str) -> String {
-    if !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_./=,:+%@".contains(c))
-    {
-        return s.to_string();
-    }
-    format!("'{}'", s.replace('\'', "'\\''"))
 }
 
 fn path_arg(p: &Path) -> String {
@@ -170,47 +160,6 @@ pub fn read_submissions(out: &Path) -> Submissions {
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok())
         .unwrap_or_default()
-}
-
-/// The error when SLURM's commands are not on PATH.
-pub fn require(tool: &str) -> Result<(), CliError> {
-    match Command::new(tool).arg("--version").output() {
-        Ok(o) if o.status.success() => Ok(()),
-        _ => Err(format!(
-            "--slurm: SLURM's `{tool}` is not on PATH (or does not run). Install SLURM \
-             (Debian: apt-get install slurm-wlm munge), start a one-node cluster with \
-             tools/slurm/local-cluster.sh start and export SLURM_CONF as it says, or run \
-             the sweep without --slurm"
-        )
-        .into()),
-    }
-}
-
-fn sbatch(args: &[String], script: &Path) -> Result<String, CliError> {
-    let o = Command::new("sbatch")
-        .arg("--parsable")
-        .args(args)
-        .arg(script)
-        .output()
-        .map_err(|e| format!("sbatch: {e}"))?;
-    if !o.status.success() {
-        return Err(format!(
-            "sbatch {} failed: {}",
-            script.display(),
-            String::from_utf8_lossy(&o.stderr).trim()
-        )
-        .into());
-    }
-    let id = String::from_utf8_lossy(&o.stdout)
-        .trim()
-        .split(';')
-        .next()
-        .unwrap_or("")
-        .to_string();
-    if id.is_empty() {
-        return Err(format!("sbatch {}: no job id in its answer", script.display()).into());
-    }
-    Ok(id)
 }
 
 /// Writes the scripts for `members` (member indices) into `DIR/slurm/` and, unless
@@ -407,16 +356,5 @@ mod tests {
         for text in [&a, &c] {
             assert!(!text.contains("/work") && !text.contains("/tmp") && !text.contains("/root"));
         }
-    }
-
-    #[test]
-    fn quoting_is_safe_for_the_shell() {
-        assert_eq!(quote("a b"), "'a b'");
-        assert_eq!(quote("it's"), "'it'\\''s'");
-        assert_eq!(
-            quote("prosthesis.stiffness=400,600"),
-            "prosthesis.stiffness=400,600"
-        );
-        assert_eq!(quote("$(rm)"), "'$(rm)'");
     }
 }

@@ -78,7 +78,11 @@ fn the_general_case_through_job_arrays_writes_the_local_history() {
     assert_eq!(history(&local).len(), 13, "a header and 12 solves");
     assert_eq!(history(&local), history(&remote), "the same history");
     let slurm = remote.join("slurm");
-    assert_eq!(count(&slurm, "batch-") / 2, 3, "three batches of 4 as three arrays");
+    assert_eq!(
+        count(&slurm, "batch-") / 2,
+        3,
+        "three batches of 4 as three arrays"
+    );
     // Killed after its arrays ran but before it appended the last batch: the restarted
     // driver reads the tasks' results and submits nothing.
     let full = std::fs::read_to_string(remote.join("history.csv")).unwrap();

@@ -2,7 +2,7 @@
 //! anything else that returns the same outcomes (a cluster's job array, say). A solve
 //! depends only on its weights and its warm start, so the runner changes no number.
 
-use crate::bilevel::{LowerLevel, LowerOutcome, LowerStatus};
+use crate::lower::{LowerLevel, LowerOutcome, LowerStatus};
 use std::time::Instant;
 
 /// One solve of a batch.

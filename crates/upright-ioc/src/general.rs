@@ -8,7 +8,7 @@
 //! the weights alone, independent of the order of evaluation, and lies in the basin of the
 //! data.
 
-use crate::bilevel::{LowerLevel, LowerOutcome, LowerStatus};
+use crate::lower::{LowerLevel, LowerOutcome, LowerStatus};
 use serde::{Deserialize, Serialize};
 use upright_ocp::problems::ioc_lower::{self, IocLower};
 use upright_ocp::{

@@ -28,6 +28,7 @@ pub mod general;
 pub mod gp;
 pub mod identifiability;
 mod linalg;
+pub mod lower;
 pub mod nelder_mead;
 pub mod optimizer;
 pub mod parallel;

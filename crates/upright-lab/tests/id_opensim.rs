@@ -4,37 +4,12 @@
 //! generalised force within 1e-6 of OpenSim's, relative to the largest force of the
 //! frame. OpenSim's own tool, with its own filter and splines, is compared loosely.
 
-use std::path::PathBuf;
-use upright_analysis::process::table::parse_table;
-use upright_analysis::process::{read_table, Table};
+mod common;
+
+use upright_analysis::process::read_table;
 use upright_lab::id::{inverse_dynamics_of, motion_from_kinematics_table, motion_from_table};
 use upright_lab::loads::{read_external_loads, AppliedLoads};
 use upright_model::{read_file, Model, ReadOptions};
-
-fn data() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/opensim-core/gait2354");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("UPRIGHT_REQUIRE_SHARED").is_none(),
-        "{} not found, and UPRIGHT_REQUIRE_SHARED is set",
-        dir.display()
-    );
-    eprintln!(
-        "\n*** SKIPPED: shared data not found at {} ***\n",
-        dir.display()
-    );
-    None
-}
-
-fn fixture(name: &str) -> Table {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures")
-        .join(name);
-    parse_table(&std::fs::read_to_string(&p).unwrap(), name).unwrap()
-}
 
 fn setup(dir: &std::path::Path) -> (Model, AppliedLoads) {
     let model = read_file(
@@ -53,15 +28,18 @@ fn setup(dir: &std::path::Path) -> (Model, AppliedLoads) {
 
 #[test]
 fn walking_trial_moments_match_opensims_solver_at_the_same_kinematics() {
-    let Some(dir) = data() else {
+    let Some(dir) = common::data() else {
         return;
     };
     let (model, loads) = setup(&dir);
-    let motion =
-        motion_from_kinematics_table(&model, &fixture("id/kinematics.sto"), "kinematics.sto")
-            .unwrap();
+    let motion = motion_from_kinematics_table(
+        &model,
+        &common::fixture("id/kinematics.sto"),
+        "kinematics.sto",
+    )
+    .unwrap();
     let ours = inverse_dynamics_of(&model, &motion, Some(&loads)).unwrap();
-    let theirs = fixture("id/id_solver.sto");
+    let theirs = common::fixture("id/id_solver.sto");
     assert_eq!(theirs.time.len(), ours.time.len());
     let mut worst: f64 = 0.0;
     for (k, row) in ours.values.iter().enumerate() {
@@ -84,14 +62,14 @@ fn walking_trial_moments_match_opensims_solver_at_the_same_kinematics() {
 
 #[test]
 fn the_whole_pipeline_is_near_opensims_tool() {
-    let Some(dir) = data() else {
+    let Some(dir) = common::data() else {
         return;
     };
     let (model, loads) = setup(&dir);
-    let ik = fixture("opensim/subject01_walk1_ik.mot");
+    let ik = common::fixture("opensim/subject01_walk1_ik.mot");
     let motion = motion_from_table(&model, &ik, "ik.mot", Some(6.0), None).unwrap();
     let ours = inverse_dynamics_of(&model, &motion, Some(&loads)).unwrap();
-    let tool = fixture("id/id_tool.sto");
+    let tool = common::fixture("id/id_tool.sto");
     let written = upright_lab::id::id_table(&ours);
     assert_eq!(
         written.labels, tool.names,

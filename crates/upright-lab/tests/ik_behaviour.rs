@@ -10,7 +10,7 @@ use upright_lab::ik::setup::MarkerTask;
 use upright_lab::ik::{frames_in, read_tasks, solve_trial, IkProblem, TaskSet};
 use upright_lab::lsq::Options;
 use upright_model::dynamics::kinematics;
-use upright_model::marker::marker_positions;
+use upright_model::dynamics::marker_positions;
 use upright_model::{read_file, Model, ReadOptions};
 
 fn model() -> Model {

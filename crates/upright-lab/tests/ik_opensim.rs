@@ -3,41 +3,16 @@
 //! tools/opensim-reference/run_ik.py): joint angles within 0.1° RMS per coordinate over
 //! the trial, and each frame's marker RMS error within 1 % of OpenSim's or lower.
 
-use std::path::PathBuf;
-use upright_analysis::process::table::parse_table;
-use upright_analysis::process::{read_trc, Table};
+mod common;
+
+use upright_analysis::process::read_trc;
 use upright_lab::ik::{frames_in, read_setup, solve_trial, IkProblem};
 use upright_lab::lsq::Options;
 use upright_model::{read_file, ReadOptions};
 
-fn data() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/opensim-core/gait2354");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("UPRIGHT_REQUIRE_SHARED").is_none(),
-        "{} not found, and UPRIGHT_REQUIRE_SHARED is set",
-        dir.display()
-    );
-    eprintln!(
-        "\n*** SKIPPED: shared data not found at {} ***\n",
-        dir.display()
-    );
-    None
-}
-
-fn fixture(name: &str) -> Table {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/opensim")
-        .join(name);
-    parse_table(&std::fs::read_to_string(&p).unwrap(), name).unwrap()
-}
-
 #[test]
 fn walking_trial_matches_opensim() {
-    let Some(dir) = data() else {
+    let Some(dir) = common::data() else {
         return;
     };
     let model = read_file(
@@ -55,7 +30,7 @@ fn walking_trial_matches_opensim() {
     assert_eq!(frames.len(), 73);
     let r = solve_trial(&problem, &trc, &frames, Options::default(), |_, _| {});
     assert!(r.frames.iter().all(|f| f.converged));
-    let theirs = fixture("subject01_walk1_ik.mot");
+    let theirs = common::fixture("opensim/subject01_walk1_ik.mot");
     assert_eq!(theirs.in_degrees, Some(true));
     let written = upright_lab::ik::output::motion_table(&r);
     assert_eq!(
@@ -91,7 +66,7 @@ fn walking_trial_matches_opensim() {
         "largest RMS difference from OpenSim: {:.4} ({})",
         worst.0, worst.1
     );
-    let errors = fixture("subject01_ik_marker_errors.sto");
+    let errors = common::fixture("opensim/subject01_ik_marker_errors.sto");
     let rms_theirs = errors.column("marker_error_RMS").unwrap();
     for (f, o) in r.frames.iter().zip(rms_theirs) {
         let ours = f.rms_error();

@@ -3,7 +3,8 @@
 //! [`upright_scalar::Scalar`] so it runs in `f64` and in dual numbers.
 //!
 //! - [`osim`] reads OpenSim models (4.x, and the 3.x layouts as OpenSim 4.6 upgrades them)
-//!   into a [`Model`], with their markers ([`marker`]).
+//!   into a [`Model`], with their markers ([`marker`]; their positions and Jacobian in
+//!   [`dynamics`]).
 //! - [`dynamics`] computes kinematics, inverse dynamics (recursive Newton-Euler), the
 //!   mass matrix and forward dynamics, with actuator, passive and contact forces.
 //! - [`muscle`] holds muscles as read and the De Groote-Fregly 2016 muscle model

@@ -6,8 +6,8 @@
 
 mod common;
 
+use upright_model::dynamics::marker_positions;
 use upright_model::dynamics::{inverse_dynamics, kinematics, mass_matrix, ForceSet};
-use upright_model::marker::marker_positions;
 use upright_model::report::summary;
 use upright_model::{parse_str, read_file, Model, ModelError, ReadOptions};
 

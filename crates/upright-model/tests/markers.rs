@@ -5,7 +5,8 @@
 mod common;
 
 use upright_model::dynamics::kinematics;
-use upright_model::marker::{marker_jacobian, marker_positions, Marker};
+use upright_model::dynamics::{marker_jacobian, marker_positions};
+use upright_model::marker::Marker;
 use upright_model::math::Vec3;
 use upright_model::{read_file, ReadOptions};
 

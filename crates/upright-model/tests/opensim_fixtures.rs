@@ -10,10 +10,10 @@ mod common;
 
 use serde_json::Value;
 use std::path::Path;
+use upright_model::dynamics::marker_positions;
 use upright_model::dynamics::{
     center_of_mass, expand, inverse_dynamics, kinematics, mass_matrix_full, ForceSet,
 };
-use upright_model::marker::marker_positions;
 use upright_model::{read_file, Model, ReadOptions};
 
 const RTOL: f64 = 1e-9;

@@ -12,7 +12,7 @@ use upright_analysis::process::spline::CubicSpline;
 use upright_analysis::process::{MarkerTable, Table};
 use upright_model::coordinate::MotionType;
 use upright_model::dynamics::kinematics;
-use upright_model::marker::{marker_jacobian, marker_positions};
+use upright_model::dynamics::{marker_jacobian, marker_positions};
 use upright_model::Model;
 
 /// A tracked marker.

@@ -14,6 +14,7 @@ mod forward;
 mod inverse;
 mod jacobian;
 mod kinematics;
+mod markers;
 mod mass_matrix;
 mod multipliers;
 
@@ -27,5 +28,6 @@ pub use inverse::{
 };
 pub use jacobian::{point_jacobian_full, reduce_vectors};
 pub use kinematics::{kinematics, kinematics_full, kinematics_into, BodyKinematics, Kinematics};
+pub use markers::{marker_jacobian, marker_positions};
 pub use mass_matrix::{mass_matrix, mass_matrix_full};
 pub use multipliers::coupler_multipliers;
