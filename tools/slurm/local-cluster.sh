@@ -75,9 +75,11 @@ CONF
   if ! pgrep -x munged >/dev/null; then
     munged --key-file="$key" --force
   fi
-  pkill -x slurmctld 2>/dev/null || true
-  pkill -x slurmd 2>/dev/null || true
-  sleep 0.5
+  stop_ours
+  if pgrep -x slurmctld >/dev/null || pgrep -x slurmd >/dev/null; then
+    echo "local-cluster: another slurmctld or slurmd runs on this machine (not started by this script); stop it first" >&2
+    exit 1
+  fi
   slurmctld -f "$CONF"
   slurmd -f "$CONF"
   for _ in $(seq 1 60); do
@@ -92,9 +94,22 @@ CONF
   exit 1
 }
 
+# Stops the daemons this script started (by their pid files), nothing else.
+stop_ours() {
+  local f pid
+  for f in "$DIR/slurmd.pid" "$DIR/slurmctld.pid"; do
+    if [ -f "$f" ]; then
+      pid=$(cat "$f")
+      if [ -n "$pid" ] && kill "$pid" 2>/dev/null; then
+        for _ in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+      fi
+      rm -f "$f"
+    fi
+  done
+}
+
 stop() {
-  pkill -x slurmd 2>/dev/null || true
-  pkill -x slurmctld 2>/dev/null || true
+  stop_ours
   echo "local-cluster: stopped"
 }
 

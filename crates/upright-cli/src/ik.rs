@@ -136,7 +136,13 @@ pub fn run(a: &IkArgs) -> Result<ExitCode, CliError> {
     );
     let solve_s = solve_start.elapsed().as_secs_f64();
     upright_lab::ik::output::write(&result, &a.out)?;
-    let rms: Vec<f64> = result.frames.iter().map(|f| f.rms_error()).collect();
+    // Frames without any tracked marker have no error to average.
+    let rms: Vec<f64> = result
+        .frames
+        .iter()
+        .map(|f| f.rms_error())
+        .filter(|v| v.is_finite())
+        .collect();
     let (worst_frame, worst) = result
         .frames
         .iter()
@@ -159,7 +165,7 @@ pub fn run(a: &IkArgs) -> Result<ExitCode, CliError> {
         "time_range": [result.frames[0].time, result.frames.last().map(|f| f.time)],
         "markers_tracked": result.markers,
         "markers_missing": missing,
-        "marker_error_rms_mean_m": rms.iter().sum::<f64>() / rms.len() as f64,
+        "marker_error_rms_mean_m": rms.iter().sum::<f64>() / rms.len().max(1) as f64,
         "marker_error_rms_max_m": rms.iter().copied().fold(0.0, f64::max),
         "marker_error_max_m": worst.0,
         "marker_error_max_marker": result.markers[worst.1],

@@ -38,13 +38,40 @@ pub struct BatchFile {
     pub entries: Vec<BatchEntry>,
 }
 
-/// A task's result.
+/// A task's result, with the solve it answers (a file left by another run, with other
+/// weights, is not taken for this one).
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct EvalResult {
+    weights: Vec<f64>,
+    warm_index: Option<usize>,
     loss: Option<f64>,
     status: String,
     iterations: usize,
     seconds: f64,
+}
+
+/// The result file of evaluation `index` if it answers exactly these weights and warm start.
+fn read_result(
+    history: &Path,
+    index: usize,
+    weights: &[f64],
+    warm: Option<usize>,
+) -> Option<EvalResult> {
+    let text = std::fs::read_to_string(eval_file(history, index)).ok()?;
+    let r: EvalResult = serde_json::from_str(&text).ok()?;
+    (r.weights == weights && r.warm_index == warm).then_some(r)
+}
+
+/// Writes `text` to `path` through a temporary name, so no reader sees half of it.
+fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+    let tmp = path.with_extension(format!("partial.{}", std::process::id()));
+    std::fs::write(&tmp, text).map_err(|e| io(format!("{}: {e}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(|e| io(format!("{}: {e}", path.display())))
+}
+
+/// File recording the array job of the batch that starts at history index `first`.
+fn job_file(history: &Path, first: usize) -> PathBuf {
+    slurm_dir(history).join(format!("batch-{first:06}.job"))
 }
 
 /// Runs a seed's batches through SLURM.
@@ -114,10 +141,15 @@ impl<L: LowerLevel> BatchRunner<L> for SlurmRunner<'_> {
     ) -> std::io::Result<Vec<(LowerOutcome<L::Warm>, f64)>> {
         let dir = slurm_dir(&self.history);
         std::fs::create_dir_all(&dir).map_err(|e| io(format!("{}: {e}", dir.display())))?;
-        // Results a killed driver's tasks already wrote are used, not solved again.
+        let first = jobs.first().map_or(0, |j| j.index);
+        // A killed driver's array may still be queued or running: wait for it, so that no
+        // solve runs twice at once, then use what its tasks wrote.
+        if let Ok(id) = std::fs::read_to_string(job_file(&self.history, first)) {
+            wait(id.trim()).map_err(io)?;
+        }
         let entries: Vec<BatchEntry> = jobs
             .iter()
-            .filter(|j| !eval_file(&self.history, j.index).exists())
+            .filter(|j| read_result(&self.history, j.index, j.weights, j.warm_index).is_none())
             .map(|j| BatchEntry {
                 index: j.index,
                 weights: j.weights.to_vec(),
@@ -125,47 +157,50 @@ impl<L: LowerLevel> BatchRunner<L> for SlurmRunner<'_> {
             })
             .collect();
         if !entries.is_empty() {
-            let first = entries[0].index;
-            let batch = dir.join(format!("batch-{first:06}.json"));
+            // Each submission its own batch file: tasks of an earlier one read theirs.
+            let attempt = (0..)
+                .find(|k| !dir.join(format!("batch-{first:06}-{k}.json")).exists())
+                .unwrap_or(0);
+            let batch = dir.join(format!("batch-{first:06}-{attempt}.json"));
             let file = BatchFile {
                 history: self.history.clone(),
                 entries: entries.clone(),
             };
-            std::fs::write(&batch, serde_json::to_string_pretty(&file).map_err(io)?)
-                .map_err(|e| io(format!("{}: {e}", batch.display())))?;
-            let script = dir.join(format!("batch-{first:06}.sbatch"));
+            write_atomic(&batch, &serde_json::to_string_pretty(&file).map_err(io)?)?;
+            let script = batch.with_extension("sbatch");
             std::fs::write(&script, self.script(&batch, entries.len()))
                 .map_err(|e| io(format!("{}: {e}", script.display())))?;
             let id = sbatch(&[], &script).map_err(io)?;
+            write_atomic(&job_file(&self.history, first), &id)?;
             wait(&id).map_err(io)?;
+        }
+        // A task that wrote nothing (killed, out of time, a wrong --command) stops the
+        // run: its solve is not recorded as failed, so a restart submits it again.
+        let lost: Vec<usize> = jobs
+            .iter()
+            .filter(|j| read_result(&self.history, j.index, j.weights, j.warm_index).is_none())
+            .map(|j| j.index)
+            .collect();
+        if !lost.is_empty() {
+            return Err(io(format!(
+                "the cluster tasks of evaluations {lost:?} wrote no result (their logs: {}/task-*.out); \
+                 run the same command again to submit them again",
+                dir.display()
+            )));
         }
         Ok(jobs
             .iter()
-            .map(|j| {
-                let path = eval_file(&self.history, j.index);
-                let r: Option<EvalResult> = std::fs::read_to_string(&path)
-                    .ok()
-                    .and_then(|t| serde_json::from_str(&t).ok());
-                match r {
-                    Some(r) => (
-                        LowerOutcome {
-                            loss: r.loss,
-                            status: LowerStatus::parse(&r.status),
-                            iterations: r.iterations,
-                            warm: load_warm(&self.history, j.index),
-                        },
-                        r.seconds,
-                    ),
-                    None => (
-                        LowerOutcome {
-                            loss: None,
-                            status: LowerStatus::Failed("cluster-task-wrote-no-result".into()),
-                            iterations: 0,
-                            warm: None,
-                        },
-                        0.0,
-                    ),
-                }
+            .filter_map(|j| {
+                let r = read_result(&self.history, j.index, j.weights, j.warm_index)?;
+                Some((
+                    LowerOutcome {
+                        loss: r.loss,
+                        status: LowerStatus::parse(&r.status),
+                        iterations: r.iterations,
+                        warm: load_warm(&self.history, j.index),
+                    },
+                    r.seconds,
+                ))
             })
             .collect())
     }
@@ -196,15 +231,16 @@ pub fn evaluate<L: LowerLevel>(lower: &L, batch: &Path, task: usize) -> Result<(
         save_warm(&file.history, e.index, w)?;
     }
     let r = EvalResult {
+        weights: e.weights.clone(),
+        warm_index: e.warm_index,
         loss: o.loss,
         status: o.status.to_string(),
         iterations: o.iterations,
         seconds,
     };
-    let path = eval_file(&file.history, e.index);
-    let tmp = path.with_extension("json.partial");
-    std::fs::write(&tmp, serde_json::to_string(&r)?)
-        .map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+    write_atomic(
+        &eval_file(&file.history, e.index),
+        &serde_json::to_string(&r)?,
+    )?;
     Ok(())
 }

@@ -61,19 +61,44 @@ pub fn sbatch(args: &[String], script: &Path) -> Result<String, String> {
     Ok(id)
 }
 
-/// Waits until job `id` (all its array tasks) has left the queue.
-pub fn wait(id: &str) -> Result<(), String> {
-    loop {
-        let o = Command::new("squeue")
-            .args(["-h", "-j", id])
-            .output()
-            .map_err(|e| format!("squeue: {e}"))?;
-        // squeue fails once it no longer knows the job: it has left the queue.
-        if !o.status.success() || String::from_utf8_lossy(&o.stdout).trim().is_empty() {
-            return Ok(());
+/// Whether job `id` (any of its array tasks) is still in the queue. `squeue` refuses ids it
+/// no longer knows ("Invalid job id"): that is an answer (no); any other failure is
+/// retried a few times and then an error, so that a job still queued is never taken for
+/// one that has ended.
+pub fn queued(id: &str) -> Result<bool, String> {
+    let mut last = String::new();
+    for attempt in 0..6 {
+        if attempt > 0 {
+            std::thread::sleep(Duration::from_secs(2 * attempt));
         }
-        std::thread::sleep(Duration::from_millis(300));
+        let o = match Command::new("squeue").args(["-h", "-j", id]).output() {
+            Ok(o) => o,
+            Err(e) => {
+                last = e.to_string();
+                continue;
+            }
+        };
+        if o.status.success() {
+            return Ok(!String::from_utf8_lossy(&o.stdout).trim().is_empty());
+        }
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        if err.contains("Invalid job id") {
+            return Ok(false);
+        }
+        last = err.trim().to_string();
     }
+    Err(format!("squeue -j {id} failed: {last}"))
+}
+
+/// Waits until job `id` (all its array tasks) has left the queue, polling less often as
+/// it runs longer (from 0.3 s up to every 5 s).
+pub fn wait(id: &str) -> Result<(), String> {
+    let mut pause = 0.3;
+    while queued(id)? {
+        std::thread::sleep(Duration::from_secs_f64(pause));
+        pause = (pause * 1.5).min(5.0);
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -2,7 +2,9 @@
 //! with `sweep.csv` and `sweep.md` tabulating the peaks (the seed's table 3.4 layout).
 
 use crate::predict::read_study;
-use crate::sweep_slurm::{member_states, submit, MemberState, SlurmPlan};
+use crate::sweep_slurm::{
+    check_directive_path, member_states, queued_collect_jobs, submit, MemberState, SlurmPlan,
+};
 use crate::CliError;
 use clap::Args;
 use std::path::Path;
@@ -63,7 +65,8 @@ pub struct SweepArgs {
     /// --slurm: the time limit of each task (HH:MM:SS).
     #[arg(long, requires = "slurm")]
     pub time: Option<String>,
-    /// --slurm: cores per task (also the collection job's --jobs).
+    /// --slurm: cores of the collection job (its polishing's --jobs); each array task
+    /// takes one core, as a member's solve runs on one thread.
     #[arg(long, default_value_t = 1, requires = "slurm")]
     pub cpus_per_task: usize,
     /// --slurm: at most this many tasks at once.
@@ -278,7 +281,32 @@ fn slurm(
             "--cpus-per-task, --members-per-task and --array-max must be at least 1".into(),
         );
     }
-    let todo: Vec<usize> = if args.resume {
+    check_directive_path(out, "the sweep folder")?;
+    let todo: Vec<usize> = if args.resume && !args.dry_run && out.join("slurm/jobs.json").exists() {
+        // Members still queued or running are left to their tasks, and no second
+        // collection job may polish beside a first.
+        let queued = queued_collect_jobs(out)?;
+        if !queued.is_empty() {
+            return Err(format!(
+                "--resume: the collection job {} of an earlier submission is still queued or \
+                 running; wait for it (upright sweep {} --status) or scancel it first",
+                queued.join(", "),
+                out.display()
+            )
+            .into());
+        }
+        let (recorded, states) = member_states(out)?;
+        (0..members.len())
+            .filter(|&i| !out.join(&names[i]).join("summary.json").exists())
+            .filter(|&i| {
+                let at = recorded.iter().position(|n| *n == names[i]);
+                !matches!(
+                    at.map(|k| states[k]),
+                    Some(MemberState::Running | MemberState::Pending)
+                )
+            })
+            .collect()
+    } else if args.resume {
         (0..members.len())
             .filter(|&i| !out.join(&names[i]).join("summary.json").exists())
             .collect()
@@ -287,7 +315,7 @@ fn slurm(
     };
     if todo.is_empty() {
         println!(
-            "--resume: every member of {} is complete; nothing to submit",
+            "--resume: nothing to submit: every member of {} is complete, queued or running",
             out.display()
         );
         return Ok(ExitCode::SUCCESS);

@@ -32,7 +32,8 @@ pub struct SlurmPlan<'a> {
     pub partition: Option<&'a str>,
     /// `--time` per task.
     pub time: Option<&'a str>,
-    /// Cores per task.
+    /// Cores of the collection job (its polishing runs that many members at once); each
+    /// array task takes one core, as a member's solve runs on one thread.
     pub cpus_per_task: usize,
     /// At most this many tasks at once (`%M` of the array).
     pub array_max: Option<usize>,
@@ -80,7 +81,7 @@ impl SlurmPlan<'_> {
     /// The array script: task k runs the members of chunk k of `tasks`.
     pub fn array_script(&self, tasks: &[Vec<usize>]) -> String {
         let mut s = String::new();
-        self.header(&mut s, "upright-sweep", self.cpus_per_task);
+        self.header(&mut s, "upright-sweep", 1);
         let indices = (0..tasks.len())
             .map(|k| k.to_string())
             .collect::<Vec<_>>()
@@ -154,12 +155,34 @@ fn jobs_path(out: &Path) -> PathBuf {
     out.join("slurm").join("jobs.json")
 }
 
-/// Reads the submissions recorded in `out`.
-pub fn read_submissions(out: &Path) -> Submissions {
-    std::fs::read_to_string(jobs_path(out))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok())
-        .unwrap_or_default()
+/// Reads the submissions recorded in `out` (none when the file is not there).
+pub fn read_submissions(out: &Path) -> Result<Submissions, CliError> {
+    let path = jobs_path(out);
+    match std::fs::read_to_string(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Submissions::default()),
+        Err(e) => Err(format!("{}: {e}", path.display()).into()),
+        Ok(t) => serde_json::from_str(&t).map_err(|e| {
+            format!(
+                "{}: {e} (the record of this sweep's SLURM jobs; remove it to start the \
+                 record again)",
+                path.display()
+            )
+            .into()
+        }),
+    }
+}
+
+/// Paths SBATCH directives cannot hold: they take no quoting, and `%` is a pattern.
+pub fn check_directive_path(p: &Path, what: &str) -> Result<(), CliError> {
+    let text = p.to_string_lossy();
+    if text.chars().any(|c| c.is_whitespace() || c == '%') {
+        return Err(format!(
+            "--slurm: {what} `{text}` holds a space or `%`, which a job script's #SBATCH \
+             --output line cannot carry; choose a folder name without them"
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// Writes the scripts for `members` (member indices) into `DIR/slurm/` and, unless
@@ -197,7 +220,7 @@ pub fn submit(
     require("sbatch")?;
     let array_job = sbatch(&[], &array)?;
     let collect_job = sbatch(&[format!("--dependency=afterany:{array_job}")], &collect)?;
-    let mut subs = read_submissions(plan.out);
+    let mut subs = read_submissions(plan.out)?;
     subs.members = names.to_vec();
     subs.submissions.push(Submission {
         array_job: array_job.clone(),
@@ -242,10 +265,16 @@ fn queue(jobs: &[&str]) -> Result<Vec<(String, usize, String)>, CliError> {
         .args(["-h", "-r", "-o", "%i %T", "-j", &jobs.join(",")])
         .output()
         .map_err(|e| format!("squeue: {e}"))?;
-    // squeue fails for jobs it no longer knows: then none of them is queued.
+    // squeue refuses job ids it no longer knows ("Invalid job id"): then none of them
+    // is queued. Any other failure (the controller not answering) is an error, so that
+    // a member still queued is never taken for a failed one.
     let text = if o.status.success() {
         String::from_utf8_lossy(&o.stdout).into_owned()
     } else {
+        let err = String::from_utf8_lossy(&o.stderr);
+        if !err.contains("Invalid job id") {
+            return Err(format!("squeue failed: {}", err.trim()).into());
+        }
         String::new()
     };
     let mut out = Vec::new();
@@ -263,10 +292,40 @@ fn queue(jobs: &[&str]) -> Result<Vec<(String, usize, String)>, CliError> {
     Ok(out)
 }
 
+/// The collection jobs of earlier submissions that are still queued.
+pub fn queued_collect_jobs(out: &Path) -> Result<Vec<String>, CliError> {
+    let subs = read_submissions(out)?;
+    let ids: Vec<&str> = subs
+        .submissions
+        .iter()
+        .map(|s| s.collect_job.as_str())
+        .collect();
+    if ids.is_empty() {
+        return Ok(Vec::new());
+    }
+    require("squeue")?;
+    let o = Command::new("squeue")
+        .args(["-h", "-o", "%i", "-j", &ids.join(",")])
+        .output()
+        .map_err(|e| format!("squeue: {e}"))?;
+    if !o.status.success() {
+        let err = String::from_utf8_lossy(&o.stderr);
+        if err.contains("Invalid job id") {
+            return Ok(Vec::new());
+        }
+        return Err(format!("squeue failed: {}", err.trim()).into());
+    }
+    Ok(String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| l.trim().to_string())
+        .filter(|l| !l.is_empty())
+        .collect())
+}
+
 /// Every member's state, from the submissions recorded in `out`, the queue and the
 /// members' folders.
 pub fn member_states(out: &Path) -> Result<(Vec<String>, Vec<MemberState>), CliError> {
-    let subs = read_submissions(out);
+    let subs = read_submissions(out)?;
     if subs.submissions.is_empty() {
         return Err(format!(
             "{}: no SLURM submission recorded ({} is missing); submit with --slurm first",

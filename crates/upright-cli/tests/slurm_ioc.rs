@@ -41,6 +41,14 @@ fn count(dir: &Path, prefix: &str) -> usize {
         .count()
 }
 
+fn count_ending(dir: &Path, suffix: &str) -> usize {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(suffix))
+        .count()
+}
+
 #[test]
 fn the_general_case_through_job_arrays_writes_the_local_history() {
     if !cluster() {
@@ -79,7 +87,7 @@ fn the_general_case_through_job_arrays_writes_the_local_history() {
     assert_eq!(history(&local), history(&remote), "the same history");
     let slurm = remote.join("slurm");
     assert_eq!(
-        count(&slurm, "batch-") / 2,
+        count_ending(&slurm, ".sbatch"),
         3,
         "three batches of 4 as three arrays"
     );

@@ -174,7 +174,11 @@ pub fn warm_file(history: &Path, index: usize) -> std::path::PathBuf {
 pub fn save_warm<W: serde::Serialize>(history: &Path, index: usize, w: &W) -> std::io::Result<()> {
     std::fs::create_dir_all(warm_folder(history))?;
     let text = serde_json::to_string(w).map_err(std::io::Error::other)?;
-    std::fs::write(warm_file(history, index), text)
+    // Written aside and renamed: a reader (or a second writer) never sees half a file.
+    let path = warm_file(history, index);
+    let tmp = path.with_extension(format!("json.{}.partial", std::process::id()));
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, &path)
 }
 
 /// Evaluation `index`'s warm start saved beside `history`, if any.

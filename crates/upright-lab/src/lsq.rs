@@ -45,6 +45,8 @@ pub enum Stop {
     Step,
     /// The iteration limit came first.
     Iterations,
+    /// The residuals or their Jacobian were not finite, or no damping gave a step.
+    Failed,
 }
 
 /// The outcome of a solve.
@@ -63,7 +65,7 @@ pub struct Outcome {
 impl Outcome {
     /// Whether the solve converged (gradient or step test).
     pub fn converged(&self) -> bool {
-        self.stop != Stop::Iterations
+        matches!(self.stop, Stop::Gradient | Stop::Step)
     }
 }
 
@@ -97,6 +99,14 @@ pub fn minimise(
     let mut system = Vec::new();
     let mut rhs = Vec::new();
     loop {
+        if !cost.is_finite() || g.iter().any(|v| !v.is_finite()) {
+            return Outcome {
+                x,
+                cost,
+                iterations,
+                stop: Stop::Failed,
+            };
+        }
         // Variables a bound holds: at the bound with the gradient pointing outward.
         let mut largest: f64 = 0.0;
         for i in 0..n {
@@ -138,6 +148,14 @@ pub fn minimise(
         if !cholesky_solve(&mut system, &mut rhs, k) {
             mu *= nu;
             nu *= 2.0;
+            if !mu.is_finite() {
+                return Outcome {
+                    x,
+                    cost,
+                    iterations,
+                    stop: Stop::Failed,
+                };
+            }
             continue;
         }
         x_new.copy_from_slice(&x);
@@ -184,7 +202,7 @@ pub fn minimise(
                     x,
                     cost,
                     iterations,
-                    stop: Stop::Step,
+                    stop: Stop::Failed,
                 };
             }
         }
@@ -296,6 +314,35 @@ mod tests {
             (out.x[0] - 1.0).abs() < 1e-9 && (out.x[1] - 1.0).abs() < 1e-9,
             "{out:?}"
         );
+    }
+
+    /// Residuals that turn NaN away from the start.
+    struct Poisoned;
+
+    impl Residuals for Poisoned {
+        fn n_vars(&self) -> usize {
+            1
+        }
+        fn n_residuals(&self) -> usize {
+            1
+        }
+        fn eval(&mut self, x: &[f64], r: &mut [f64], jac: Option<&mut [f64]>) {
+            r[0] = if x[0] > 0.5 { f64::NAN } else { x[0] - 3.0 };
+            if let Some(j) = jac {
+                j[0] = if x[0] > 0.5 { f64::NAN } else { 1.0 };
+            }
+        }
+    }
+
+    #[test]
+    fn non_finite_residuals_end_in_failure_not_convergence() {
+        // Started where the residuals are NaN: a failure, not a converged point. (Started
+        // at 0 it stops at the edge of the NaN region, x = 0.5, by the step rule: steps
+        // into NaN are refused like steps that raise the cost.)
+        let inf = f64::INFINITY;
+        let out = minimise(&mut Poisoned, &[1.0], &[-inf], &[inf], Options::default());
+        assert_eq!(out.stop, Stop::Failed);
+        assert!(!out.converged());
     }
 
     #[test]

@@ -112,6 +112,41 @@ fn a_measured_force_enters_as_its_moment_about_the_joint() {
 }
 
 #[test]
+fn forces_and_points_expressed_in_the_body_turn_with_it() {
+    // At 90 degrees the bob's x axis points up (ground +y) and its -y axis out along +x:
+    // a force of m g along the bob's x at the bob's (0, -0.5, 0) holds it up, whatever the
+    // frame the data are in, so the joint needs no moment.
+    let m = pendulum();
+    let d = Dir::new("body");
+    let text = LOADS
+        .replace(
+            "<force_expressed_in_body>ground",
+            "<force_expressed_in_body>bob",
+        )
+        .replace(
+            "<point_expressed_in_body>ground",
+            "<point_expressed_in_body>bob",
+        );
+    let setup = read_external_loads(&d.write("loads.xml", &text)).unwrap();
+    let mg = 2.0 * 9.80665;
+    let data = push(mg).replace("\t0\t0\t0.5\t0\t0", "\t0\t0\t0\t-0.5\t0");
+    let grf = parse_table(&data, "push.mot").unwrap();
+    let loads = AppliedLoads::new(&m, &setup, &grf, "push.mot").unwrap();
+    let motion = motion_from_table(
+        &m,
+        &parse_table(&held(), "held.mot").unwrap(),
+        "held.mot",
+        None,
+        None,
+    )
+    .unwrap();
+    let r = inverse_dynamics_of(&m, &motion, Some(&loads)).unwrap();
+    for row in &r.values {
+        assert!(row[0].abs() < 1e-9, "{}", row[0]);
+    }
+}
+
+#[test]
 fn data_without_the_named_columns_or_times_is_an_error() {
     let m = pendulum();
     let d = Dir::new("bad");

@@ -176,6 +176,12 @@ fn an_old_pendulum_reads_with_its_frames_inertia_and_marker() {
     let text = old_pendulum("", "ground").replace("0.3</inertia_zz>", "0.123456789</inertia_zz>");
     let m6 = parse_str(&text, "p.osim", ReadOptions::default()).unwrap();
     assert_eq!(m6.bodies[1].inertia.m[2][2], 0.123457);
+    // A scalar the body leaves out is OpenSim's unit default (checked with OpenSim 4.6:
+    // a 3.x body giving only inertia_xx and inertia_zz has moments (xx, 1, zz)).
+    let text = old_pendulum("", "ground").replace("<inertia_yy>0.2</inertia_yy>", "");
+    let m1 = parse_str(&text, "p.osim", ReadOptions::default()).unwrap();
+    assert_eq!(m1.bodies[1].inertia.m[1][1], 1.0);
+    assert_eq!(m1.bodies[1].inertia.m[0][0], 0.1);
     assert_eq!(m.ndof(), 1);
     // At theta = 0 the marker is 1.1 m below the joint frame's origin along its -y
     // axis, which is turned 0.5 rad about z from ground's; the joint is 1 m up.

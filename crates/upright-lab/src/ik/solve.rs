@@ -30,9 +30,13 @@ impl IkFrame {
         self.marker_errors.iter().flatten().map(|e| e * e).sum()
     }
 
-    /// Root mean square marker error (m), over the markers present.
+    /// Root mean square marker error (m), over the markers present; NaN when the frame
+    /// has none of the tracked markers.
     pub fn rms_error(&self) -> f64 {
-        let n = self.marker_errors.iter().flatten().count().max(1);
+        let n = self.marker_errors.iter().flatten().count();
+        if n == 0 {
+            return f64::NAN;
+        }
         (self.total_squared_error() / n as f64).sqrt()
     }
 
@@ -105,12 +109,14 @@ pub fn solve_trial(
             *m += usize::from(e.is_none());
         }
         let zeros = vec![0.0; q.len()];
+        // A frame without any tracked marker pins nothing: not a solved frame.
+        let converged = sol.converged() && errors.iter().any(Option::is_some);
         out.push(IkFrame {
             time: data.time[f],
             q: expand(model, &q, &zeros, &zeros).q,
             marker_errors: errors,
             iterations: sol.iterations,
-            converged: sol.converged(),
+            converged,
         });
         progress(done + 1, frames.len());
     }

@@ -21,9 +21,11 @@ pub(crate) fn parse_body(ctx: &Ctx, n: Node) -> Result<Body> {
         return Err(ctx.invalid(n, "mass", &mass.to_string(), "must not be negative"));
     }
     let com = ctx.vec3_or(n, "mass_center", [0.0; 3])?;
-    let (i, property) = match legacy::inertia(ctx, n)? {
-        Some(i) if child(n, "inertia").is_none() => (i, "inertia_xx"),
-        _ => (ctx.fixed_or(n, "inertia", [0.0; 6])?, "inertia"),
+    // A body in the layout before 4.0 (it holds its joint) gives six scalars instead.
+    let (i, property) = if child(n, "inertia").is_none() && child(n, "Joint").is_some() {
+        (legacy::inertia(ctx, n)?, "inertia_xx")
+    } else {
+        (ctx.fixed_or(n, "inertia", [0.0; 6])?, "inertia")
     };
     if i[..3].iter().any(|&v| v < 0.0) {
         let text = format!("{} {} {}", i[0], i[1], i[2]);

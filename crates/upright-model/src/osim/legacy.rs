@@ -78,14 +78,15 @@ pub(crate) fn coordinates<'a, 'input>(joint: Node<'a, 'input>) -> Vec<Node<'a, '
         .unwrap_or_default()
 }
 
-/// A body's inertia from the six scalars `inertia_xx` .. `inertia_yz`, `None` when the
-/// body gives none of them.
+/// A body's inertia from the six scalars `inertia_xx` .. `inertia_yz` of a pre-4.0 body.
 ///
-/// OpenSim 4.6's upgrade joins the six into its `inertia` property through text with six
-/// significant digits (the old file's 0.10423309 is 0.104233 in the upgraded model, as
-/// its re-save shows), so the values are rounded the same way: the model is then the
-/// one OpenSim simulates when it loads the old file.
-pub(crate) fn inertia(ctx: &Ctx, body: Node) -> Result<Option<[f64; 6]>> {
+/// OpenSim 4.6's upgrade starts from a unit inertia (1, 1, 1, 0, 0, 0) and takes each
+/// scalar the body gives (a body without them has a unit inertia: checked with OpenSim),
+/// and joins them into its `inertia` property through text with six significant digits
+/// (the old file's 0.10423309 is 0.104233 in the upgraded model, as its re-save shows),
+/// so the values are rounded the same way: the model is then the one OpenSim simulates
+/// when it loads the old file.
+pub(crate) fn inertia(ctx: &Ctx, body: Node) -> Result<[f64; 6]> {
     const TAGS: [&str; 6] = [
         "inertia_xx",
         "inertia_yy",
@@ -94,14 +95,12 @@ pub(crate) fn inertia(ctx: &Ctx, body: Node) -> Result<Option<[f64; 6]>> {
         "inertia_xz",
         "inertia_yz",
     ];
-    if TAGS.iter().all(|t| child(body, t).is_none()) {
-        return Ok(None);
+    const UNIT: [f64; 6] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+    let mut i = UNIT;
+    for ((v, t), d) in i.iter_mut().zip(TAGS).zip(UNIT) {
+        *v = six_significant(ctx.f64_or(body, t, d)?);
     }
-    let mut i = [0.0; 6];
-    for (v, t) in i.iter_mut().zip(TAGS) {
-        *v = six_significant(ctx.f64_or(body, t, 0.0)?);
-    }
-    Ok(Some(i))
+    Ok(i)
 }
 
 /// `x` rounded to six significant digits, as C++'s default stream output writes it.
