@@ -1,0 +1,98 @@
+"""upright's Python package against its command line on the same inputs.
+
+Run by .ci/run in a fresh virtual environment (pip install ./crates/upright-py, then
+pytest). The command-line binary is target/release/upright (UPRIGHT_BIN overrides).
+"""
+
+import _thread
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import upright
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
+MODEL = os.path.join(ROOT, "models", "sts_amputee_left.osim")
+STUDY = os.path.join(ROOT, "studies", "sts_amputee_left.toml")
+BIN = os.environ.get("UPRIGHT_BIN", os.path.join(ROOT, "target", "release", "upright"))
+
+
+def cli(*args):
+    if not os.path.exists(BIN):
+        pytest.fail(f"the command-line binary {BIN} is not built (cargo build --release)")
+    return subprocess.run([BIN, *args], capture_output=True, text=True, check=True).stdout
+
+
+def test_model_info_is_the_command_lines():
+    m = upright.Model(MODEL)
+    info = json.loads(cli("model", "info", "--json", MODEL))
+    assert m.coordinates == info["dofs"]
+    assert m.bodies == [b["name"] for b in info["bodies"]]
+    assert m.total_mass == pytest.approx(info["total_mass"], rel=1e-15)
+    assert m.actuators == [a["name"] for a in info["actuators"]]
+    assert set(m.ranges) == {c["name"] for j in info["joints"] for c in j["coordinates"]}
+
+
+def test_inverse_dynamics_is_the_command_lines_on_the_same_states(tmp_path):
+    m = upright.Model(MODEL)
+    rng = np.random.default_rng(7)
+    n = len(m.coordinates)
+    q = np.array([m.defaults[c] for c in m.coordinates]) + 0.1 * rng.standard_normal((5, n))
+    u = rng.standard_normal((5, n))
+    a = rng.standard_normal((5, n))
+    states = [
+        {k: dict(zip(m.coordinates, map(float, v))) for k, v in (("q", q[i]), ("u", u[i]), ("udot", a[i]))}
+        for i in range(5)
+    ]
+    path = tmp_path / "states.json"
+    path.write_text(json.dumps(states))
+    out = json.loads(cli("model", "inverse-dynamics", MODEL, "--states", str(path)))
+    ours = m.inverse_dynamics(q, u, a)
+    assert ours.shape == (5, n)
+    for i, s in enumerate(out):
+        theirs = np.array([s["generalized_forces"][c] for c in m.coordinates])
+        np.testing.assert_allclose(ours[i], theirs, rtol=1e-12, atol=1e-9)
+    single = m.inverse_dynamics(q[0], u[0], a[0])
+    np.testing.assert_array_equal(single, ours[0])
+
+
+def test_a_prediction_has_the_command_lines_objective(tmp_path):
+    out = tmp_path / "cli"
+    cli("predict", STUDY, "--intervals", "10", "--out", str(out), "--quiet")
+    theirs = json.loads((out / "summary.json").read_text())
+    seen = []
+    result = upright.Study.from_file(STUDY).predict(
+        intervals=10, progress=lambda it, obj, inf: seen.append(it)
+    )
+    assert result.converged and result.status == theirs["status"]
+    assert result.objective == pytest.approx(theirs["objective"], rel=1e-12)
+    assert seen, "the progress callback was called"
+    assert result.series["time"].shape == result.series["knee_angle_r_deg"].shape
+    assert result.summary["objective"] == result.objective
+    result.write(tmp_path / "py")
+    for name in ("solution.sto", "timeseries.csv", "summary.json"):
+        assert (tmp_path / "py" / name).exists()
+
+
+def test_bad_input_raises_upright_errors():
+    with pytest.raises(upright.ModelError, match="no/such.osim"):
+        upright.Model("no/such.osim")
+    with pytest.raises(upright.StudyError, match="accepted"):
+        upright.Study.from_file(STUDY).set("prosthesis.nothing", 1.0)
+    with pytest.raises(upright.StudyError):
+        upright.Study.from_dict({"model": MODEL, "no_such_key": 1})
+    m = upright.Model(MODEL)
+    with pytest.raises(ValueError, match="expected"):
+        m.inverse_dynamics(np.zeros(3), np.zeros(3), np.zeros(3))
+    assert issubclass(upright.ModelError, upright.Error)
+
+
+def test_ctrl_c_stops_a_solve_with_keyboard_interrupt():
+    study = upright.Study.from_file(STUDY)
+    threading.Timer(1.0, _thread.interrupt_main).start()
+    with pytest.raises(KeyboardInterrupt, match="stopped"):
+        study.predict(intervals=50)
