@@ -96,3 +96,30 @@ def test_ctrl_c_stops_a_solve_with_keyboard_interrupt():
     threading.Timer(1.0, _thread.interrupt_main).start()
     with pytest.raises(KeyboardInterrupt, match="stopped"):
         study.predict(intervals=50)
+
+
+GAIT = os.path.normpath(os.path.join(ROOT, "..", "shared", "data", "opensim-core", "gait2354"))
+
+
+def test_ik_is_the_command_lines(tmp_path):
+    if not os.path.isdir(GAIT):
+        if os.environ.get("UPRIGHT_REQUIRE_SHARED"):
+            pytest.fail(f"{GAIT} not found, and UPRIGHT_REQUIRE_SHARED is set")
+        pytest.skip(f"shared data not found at {GAIT}")
+    model = os.path.join(GAIT, "ik_test_subject01_simbody.osim")
+    setup = os.path.join(GAIT, "subject01_Setup_IK.xml")
+    trc = os.path.join(GAIT, "subject01_walk1.trc")
+    cli("ik", model, "--setup", setup, "--markers", trc, "--out", str(tmp_path / "cli"))
+    r = upright.ik(model, markers=trc, setup=setup)
+    lines = (tmp_path / "cli" / "ik.mot").read_text().splitlines()
+    k = lines.index("endheader")
+    names = lines[k + 1].split("\t")
+    rows = np.array([[float(v) for v in l.split("\t")] for l in lines[k + 2 :] if l.strip()])
+    np.testing.assert_allclose(r["time"], rows[:, 0], rtol=0, atol=1e-12)
+    for j, name in enumerate(names[1:], start=1):
+        ours = r["coordinates"][name]
+        theirs = rows[:, j]
+        # ik.mot has angles in degrees; pelvis translations (and the coupled ones) in m.
+        scale = 1.0 if name in ("pelvis_tx", "pelvis_ty", "pelvis_tz") else np.pi / 180
+        np.testing.assert_allclose(ours, theirs * scale, rtol=1e-9, atol=1e-9, err_msg=name)
+    assert all(r["converged"]) and len(r["marker_errors"]) == 31

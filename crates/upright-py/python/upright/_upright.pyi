@@ -81,3 +81,13 @@ class Study:
         progress: Optional[Callable[[int, float, float], Optional[bool]]] = None,
         jobs: Optional[int] = None,
     ) -> Result: ...
+
+def ik(
+    model: Union[str, PathLike],
+    markers: Optional[Union[str, PathLike]] = None,
+    setup: Optional[Union[str, PathLike]] = None,
+    tasks: Optional[Union[str, PathLike]] = None,
+    time: Optional[Tuple[float, float]] = None,
+    out: Optional[Union[str, PathLike]] = None,
+) -> Dict[str, Any]:
+    """Inverse kinematics of a marker trial (see ``upright ik``)."""
