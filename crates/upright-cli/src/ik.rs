@@ -6,11 +6,8 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use upright_analysis::process::{read_table, read_trc};
-use upright_lab::ik::setup::MarkerTask;
-use upright_lab::ik::{frames_in, read_setup, read_tasks, solve_trial, IkProblem, TaskSet};
+use upright_lab::ik::{frames_in, solve_trial, IkFiles};
 use upright_lab::lsq::Options;
-use upright_model::{read_file, ReadOptions};
 
 /// Arguments of `upright ik`.
 #[derive(Args, Debug)]
@@ -40,55 +37,6 @@ pub struct IkArgs {
 /// Runs `upright ik`.
 pub fn run(a: &IkArgs) -> Result<ExitCode, CliError> {
     let started = Instant::now();
-    let model = read_file(
-        &a.model,
-        ReadOptions {
-            skip_unsupported: true,
-        },
-    )?;
-    let setup = a.setup.as_deref().map(read_setup).transpose()?;
-    let marker_file = match (
-        &a.markers,
-        setup.as_ref().and_then(|s| s.marker_file.clone()),
-    ) {
-        (Some(m), _) => m.clone(),
-        (None, Some(m)) => m,
-        (None, None) => {
-            return Err("no marker file: give --markers TRIAL.trc (or a --setup naming one)".into())
-        }
-    };
-    let data = read_trc(&marker_file)?;
-    let data_name = marker_file.display().to_string();
-    let tasks = match (&setup, &a.tasks) {
-        (Some(s), _) => s.tasks.clone(),
-        (None, Some(t)) => read_tasks(t)?,
-        (None, None) => TaskSet {
-            markers: data
-                .names
-                .iter()
-                .filter(|n| model.marker_index(n).is_some())
-                .map(|n| MarkerTask {
-                    name: n.clone(),
-                    apply: true,
-                    weight: 1.0,
-                })
-                .collect(),
-            coordinates: Vec::new(),
-        },
-    };
-    let coordinate_file = setup.as_ref().and_then(|s| s.coordinate_file.clone());
-    let coordinates = coordinate_file.as_deref().map(read_table).transpose()?;
-    let coord_name = coordinate_file
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_default();
-    let problem = IkProblem::new(
-        &model,
-        &tasks,
-        &data,
-        &data_name,
-        coordinates.as_ref().map(|t| (t, coord_name.as_str())),
-    )?;
     let range = match &a.time {
         Some(t) => {
             if t[0].partial_cmp(&t[1]).is_none_or(|o| o.is_gt()) {
@@ -100,9 +48,18 @@ pub fn run(a: &IkArgs) -> Result<ExitCode, CliError> {
             }
             Some([t[0], t[1]])
         }
-        None => setup.as_ref().and_then(|s| s.time_range),
+        None => None,
     };
-    let frames = frames_in(&data, &data_name, range)?;
+    let files = IkFiles::read(
+        &a.model,
+        a.markers.as_deref(),
+        a.setup.as_deref(),
+        a.tasks.as_deref(),
+        range,
+    )?;
+    let (model, data, data_name) = (&files.model, &files.data, &files.data_name);
+    let problem = files.problem()?;
+    let frames = frames_in(data, data_name, files.range)?;
     for s in &model.skipped {
         eprintln!(
             "note: {}:{}: <{}> '{}' is not read (inverse kinematics does not need it)",
@@ -123,7 +80,7 @@ pub fn run(a: &IkArgs) -> Result<ExitCode, CliError> {
     let step = (frames.len() / 10).max(1);
     let result = solve_trial(
         &problem,
-        &data,
+        data,
         &frames,
         Options::default(),
         |done, total| {

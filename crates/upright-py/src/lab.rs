@@ -6,11 +6,8 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use upright_analysis::process::{read_table, read_trc};
-use upright_lab::ik::setup::MarkerTask;
-use upright_lab::ik::{frames_in, read_setup, read_tasks, solve_trial, IkProblem, TaskSet};
+use upright_lab::ik::{frames_in, solve_trial, IkFiles};
 use upright_lab::lsq::Options;
-use upright_model::{read_file, ReadOptions};
 
 fn err(e: impl std::fmt::Display) -> PyErr {
     Error::new_err(e.to_string())
@@ -36,60 +33,22 @@ pub fn ik<'py>(
     time: Option<(f64, f64)>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let m = read_file(
+    let files = IkFiles::read(
         &model,
-        ReadOptions {
-            skip_unsupported: true,
-        },
+        markers.as_deref(),
+        setup.as_deref(),
+        tasks.as_deref(),
+        time.map(|(a, b)| [a, b]),
     )
-    .map_err(|e| ModelError::new_err(e.to_string()))?;
-    let setup = setup.as_deref().map(read_setup).transpose().map_err(err)?;
-    let marker_file = markers
-        .or_else(|| setup.as_ref().and_then(|s| s.marker_file.clone()))
-        .ok_or_else(|| err("no marker file: give markers= (or a setup naming one)"))?;
-    let data = read_trc(&marker_file).map_err(err)?;
-    let name = marker_file.display().to_string();
-    let tasks = match (&setup, &tasks) {
-        (Some(s), _) => s.tasks.clone(),
-        (None, Some(t)) => read_tasks(t).map_err(err)?,
-        (None, None) => TaskSet {
-            markers: data
-                .names
-                .iter()
-                .filter(|n| m.marker_index(n).is_some())
-                .map(|n| MarkerTask {
-                    name: n.clone(),
-                    apply: true,
-                    weight: 1.0,
-                })
-                .collect(),
-            coordinates: Vec::new(),
-        },
-    };
-    let coordinate_file = setup.as_ref().and_then(|s| s.coordinate_file.clone());
-    let table = coordinate_file
-        .as_deref()
-        .map(read_table)
-        .transpose()
-        .map_err(err)?;
-    let cname = coordinate_file
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_default();
-    let problem = IkProblem::new(
-        &m,
-        &tasks,
-        &data,
-        &name,
-        table.as_ref().map(|t| (t, cname.as_str())),
-    )
-    .map_err(err)?;
-    let range = time
-        .map(|(a, b)| [a, b])
-        .or_else(|| setup.as_ref().and_then(|s| s.time_range));
-    let frames = frames_in(&data, &name, range).map_err(err)?;
+    .map_err(|e| match e {
+        upright_lab::IkError::Model(e) => ModelError::new_err(e.to_string()),
+        e => err(e),
+    })?;
+    let problem = files.problem().map_err(err)?;
+    let (data, name) = (&files.data, &files.data_name);
+    let frames = frames_in(data, name, files.range).map_err(err)?;
     let r =
-        py.allow_threads(|| solve_trial(&problem, &data, &frames, Options::default(), |_, _| {}));
+        py.allow_threads(|| solve_trial(&problem, data, &frames, Options::default(), |_, _| {}));
     if let Some(dir) = &out {
         upright_lab::ik::output::write(&r, dir).map_err(err)?;
     }

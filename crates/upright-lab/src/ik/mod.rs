@@ -11,11 +11,13 @@
 //!   `upright_analysis::process::trc`).
 //! - [`solve`] runs a trial; [`output`] writes `ik.mot` and `marker_errors.sto`.
 
+pub mod files;
 pub mod output;
 pub mod problem;
 pub mod setup;
 pub mod solve;
 
+pub use files::IkFiles;
 pub use problem::IkProblem;
 pub use setup::{read_setup, read_tasks, IkSetup, TaskSet};
 pub use solve::{frames_in, solve_trial, IkFrame, IkResult};
