@@ -5,6 +5,7 @@
 mod lab;
 mod model;
 mod study;
+mod sweep;
 
 use pyo3::prelude::*;
 
@@ -39,5 +40,6 @@ fn _upright(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::Study>()?;
     m.add_class::<study::PredictResult>()?;
     m.add_function(wrap_pyfunction!(lab::ik, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     Ok(())
 }

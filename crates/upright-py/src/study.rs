@@ -18,12 +18,12 @@ use upright_study::study::Quantity;
 #[pyclass(module = "upright._upright", name = "Study")]
 #[derive(Clone)]
 pub struct Study {
-    inner: upright_study::study::Study,
-    parameters: Vec<(String, f64)>,
+    pub(crate) inner: upright_study::study::Study,
+    pub(crate) parameters: Vec<(String, f64)>,
 }
 
 /// Folder for a prediction's files before `write` copies them where the user wants.
-fn scratch() -> PathBuf {
+pub(crate) fn scratch() -> PathBuf {
     static NEXT: AtomicUsize = AtomicUsize::new(0);
     std::env::temp_dir().join(format!(
         "upright-py-{}-{}",
@@ -202,7 +202,7 @@ pub struct PredictResult {
 }
 
 impl PredictResult {
-    fn read(py: Python<'_>, dir: PathBuf) -> PyResult<Self> {
+    pub(crate) fn read(py: Python<'_>, dir: PathBuf) -> PyResult<Self> {
         let text = |name: &str| {
             std::fs::read_to_string(dir.join(name))
                 .map_err(|e| SolveError::new_err(format!("{}: {e}", dir.join(name).display())))

@@ -123,3 +123,26 @@ def test_ik_is_the_command_lines(tmp_path):
         scale = 1.0 if name in ("pelvis_tx", "pelvis_ty", "pelvis_tz") else np.pi / 180
         np.testing.assert_allclose(ours, theirs * scale, rtol=1e-9, atol=1e-9, err_msg=name)
     assert all(r["converged"]) and len(r["marker_errors"]) == 31
+
+
+def test_a_sweep_has_the_command_lines_numbers(tmp_path):
+    sweep_study = os.path.join(ROOT, "studies", "sts_stiffness_sweep.toml")
+    cli("sweep", sweep_study, "--out", str(tmp_path / "cli"), "--intervals", "10", "--quiet")
+    lines = (tmp_path / "cli" / "sweep.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    k = header.index("objective")
+    theirs = [float(l.split(",")[k]) for l in lines[1:]]
+    results = upright.sweep(
+        upright.Study.from_file(sweep_study),
+        {"prosthesis.stiffness": [400, 600, 800, 1000]},
+        jobs=2,
+        out=tmp_path / "py",
+        intervals=10,
+    )
+    assert [r.objective for r in results] == pytest.approx(theirs, rel=1e-12)
+    assert (tmp_path / "py" / "sweep.md").exists()
+    with pytest.raises(upright.StudyError, match="same number"):
+        upright.sweep(
+            upright.Study.from_file(sweep_study),
+            {"prosthesis.stiffness": [400, 600], "prosthesis.damping": [1.0]},
+        )

@@ -91,3 +91,13 @@ def ik(
     out: Optional[Union[str, PathLike]] = None,
 ) -> Dict[str, Any]:
     """Inverse kinematics of a marker trial (see ``upright ik``)."""
+
+def sweep(
+    study: Study,
+    parameters: Dict[str, List[Union[float, str]]],
+    jobs: Optional[int] = None,
+    out: Optional[Union[str, PathLike]] = None,
+    intervals: Optional[int] = None,
+    polish_rounds: int = 2,
+) -> List[Result]:
+    """Every member of a parameter sweep, as ``upright sweep`` runs it."""
