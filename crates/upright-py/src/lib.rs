@@ -2,6 +2,7 @@
 //! around it is in `python/upright/`): models with inverse dynamics and marker positions
 //! on numpy arrays, studies and predictions whose files are the command line's.
 
+mod equilibrium;
 mod lab;
 mod model;
 mod study;
@@ -41,5 +42,6 @@ fn _upright(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::PredictResult>()?;
     m.add_function(wrap_pyfunction!(lab::ik, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(equilibrium::equilibrium, m)?)?;
     Ok(())
 }

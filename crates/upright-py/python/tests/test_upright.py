@@ -146,3 +146,18 @@ def test_a_sweep_has_the_command_lines_numbers(tmp_path):
             upright.Study.from_file(sweep_study),
             {"prosthesis.stiffness": [400, 600], "prosthesis.damping": [1.0]},
         )
+
+
+def test_equilibrium_is_the_command_lines(tmp_path):
+    cli("equilibrium", STUDY, "--phase", "initial", "--out", str(tmp_path / "cli"), "--quiet")
+    theirs = json.loads((tmp_path / "cli" / "equilibrium.json").read_text())
+    ours = upright.equilibrium(STUDY, phase="initial")
+    assert ours["locks"] == theirs["locks"]
+    assert [r["method"] for r in ours["runs"]] == ["free-fall"]
+    for a, b in zip(ours["runs"], theirs["runs"]):
+        assert a["coordinates"] == b["coordinates"], "the same posture, bit for bit"
+        assert a["contact_forces"] == b["contact_forces"]
+    with pytest.raises(upright.StudyError, match="phase"):
+        upright.equilibrium(STUDY)
+    with pytest.raises(upright.StudyError, match="deg"):
+        upright.equilibrium(MODEL, lock={"lumbar": "-35 degrees"})

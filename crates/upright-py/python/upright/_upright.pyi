@@ -101,3 +101,14 @@ def sweep(
     polish_rounds: int = 2,
 ) -> List[Result]:
     """Every member of a parameter sweep, as ``upright sweep`` runs it."""
+
+def equilibrium(
+    model: Union[str, PathLike],
+    lock: Optional[Dict[str, Union[float, str]]] = None,
+    contacts: Optional[List[str]] = None,
+    method: Optional[str] = None,
+    guess: Optional[Dict[str, Union[float, str]]] = None,
+    phase: Optional[str] = None,
+    out: Optional[Union[str, PathLike]] = None,
+) -> Dict[str, Any]:
+    """A static posture, as ``upright equilibrium`` finds it (its equilibrium.json)."""
