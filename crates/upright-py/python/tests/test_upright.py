@@ -161,3 +161,21 @@ def test_equilibrium_is_the_command_lines(tmp_path):
         upright.equilibrium(STUDY)
     with pytest.raises(upright.StudyError, match="deg"):
         upright.equilibrium(MODEL, lock={"lumbar": "-35 degrees"})
+
+
+def test_the_stiffness_sweep_example_writes_its_table_and_png(tmp_path):
+    pytest.importorskip("pandas", reason="the example needs pandas (.ci/run installs it)")
+    pytest.importorskip("matplotlib", reason="the example needs matplotlib (.ci/run installs it)")
+    import sys
+
+    example = os.path.join(ROOT, "crates", "upright-py", "python", "examples", "stiffness_sweep.py")
+    r = subprocess.run(
+        [sys.executable, example, "--intervals", "10", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "knee extension (N m)" in r.stdout and "1000" in r.stdout
+    png = tmp_path / "knee_moments.png"
+    assert png.exists() and png.stat().st_size > 10_000
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
