@@ -2,7 +2,8 @@
 # A one-node SLURM cluster on this machine, for trying `upright sweep --slurm` and for the
 # tests `.ci/run` runs: Debian's slurm-wlm and munge, a slurm.conf generated for
 # localhost with this machine's cores and memory, munged, slurmctld and slurmd. State,
-# logs and the configuration live in $UPRIGHT_SLURM_DIR (default /tmp/upright-slurm).
+# logs and the configuration live in $UPRIGHT_SLURM_DIR (default: target/slurm-local in
+# the repository, which git ignores).
 #
 #   tools/slurm/local-cluster.sh start    # idempotent: does nothing if it is up
 #   tools/slurm/local-cluster.sh status
@@ -11,7 +12,8 @@
 # Needs root (the daemons run as root here) and: apt-get install slurm-wlm munge.
 set -euo pipefail
 
-DIR="${UPRIGHT_SLURM_DIR:-/tmp/upright-slurm}"
+REPO="$(cd "$(dirname "$0")/../.." && pwd)"
+DIR="${UPRIGHT_SLURM_DIR:-$REPO/target/slurm-local}"
 CONF="$DIR/slurm.conf"
 
 need() {
