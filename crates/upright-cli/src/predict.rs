@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 use upright_study::output::Summary;
 use upright_study::prepare::prepare;
-use upright_study::results::write_results;
+use upright_study::results::write_prediction;
 use upright_study::study::Study;
 
 /// Arguments of `upright predict`.
@@ -187,55 +187,52 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         prepared.settings.max_wall_seconds,
         args.quiet,
     );
-    let (solution, search) = if prepared.study.search.is_search() {
-        let starts = prepared.study.search.starts;
-        let jobs = args
-            .jobs
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-        if !args.quiet {
-            let coarse = if prepared.study.search.coarse_first {
-                ", each on half the mesh first"
-            } else {
-                ""
-            };
-            eprintln!("searching from {starts} start(s) on {jobs} threads{coarse}");
+    let starts = prepared.study.search.starts;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if !args.quiet && prepared.study.search.is_search() {
+        let coarse = if prepared.study.search.coarse_first {
+            ", each on half the mesh first"
+        } else {
+            ""
+        };
+        eprintln!("searching from {starts} start(s) on {jobs} threads{coarse}");
+    }
+    let quiet = args.quiet;
+    // A search's reports (a single solve reports through `progress`).
+    let done = move |r: &upright_study::output::StartRecord, count: usize, elapsed: f64| {
+        if !quiet {
+            let left = elapsed / count as f64 * (starts - count) as f64;
+            eprintln!(
+                "start {} ({}): {} after {} iterations, objective {:.6}, {:.1} s; {count}/{starts} done, about {left:.0} s left",
+                r.index, r.strategy, r.status, r.iterations, r.objective, r.seconds
+            );
         }
-        let quiet = args.quiet;
-        let done = move |r: &upright_study::output::StartRecord, count: usize, elapsed: f64| {
-            if !quiet {
-                let left = elapsed / count as f64 * (starts - count) as f64;
+    };
+    let max_it = prepared.settings.max_iterations;
+    let last = std::sync::Mutex::new(Instant::now());
+    let begin_search = Instant::now();
+    let each = move |k: usize, mesh: &str, it: &upright_ocp::Iteration| {
+        if quiet {
+            return;
+        }
+        if let Ok(mut l) = last.lock() {
+            if l.elapsed().as_secs_f64() >= 2.0 {
+                *l = Instant::now();
                 eprintln!(
-                    "start {} ({}): {} after {} iterations, objective {:.6}, {:.1} s; {count}/{starts} done, about {left:.0} s left",
-                    r.index, r.strategy, r.status, r.iterations, r.objective, r.seconds
+                    "start {k} ({mesh} mesh): iteration {:>4}/{max_it}  objective {:.6e}  infeasibility {:.2e}  {:.0} s",
+                    it.iteration,
+                    it.objective,
+                    it.primal_infeasibility,
+                    begin_search.elapsed().as_secs_f64()
                 );
             }
-        };
-        let max_it = prepared.settings.max_iterations;
-        let last = std::sync::Mutex::new(Instant::now());
-        let begin_search = Instant::now();
-        let each = move |k: usize, mesh: &str, it: &upright_ocp::Iteration| {
-            if quiet {
-                return;
-            }
-            if let Ok(mut l) = last.lock() {
-                if l.elapsed().as_secs_f64() >= 2.0 {
-                    *l = Instant::now();
-                    eprintln!(
-                        "start {k} ({mesh} mesh): iteration {:>4}/{max_it}  objective {:.6e}  infeasibility {:.2e}  {:.0} s",
-                        it.iteration,
-                        it.objective,
-                        it.primal_infeasibility,
-                        begin_search.elapsed().as_secs_f64()
-                    );
-                }
-            }
-        };
-        let (s, summary) = upright_study::search::search(&prepared, jobs, &done, &each)?;
-        (s, Some(summary))
-    } else {
-        (prepared.solve(None, Some(&mut progress))?, None)
+        }
     };
-    let mut summary = write_results(&out, &prepared, &solution)?;
+    let (solution, search) =
+        upright_study::search::solve_prediction(&prepared, jobs, &done, &each, &mut progress)?;
+    let summary = write_prediction(&out, &prepared, &solution, search.clone())?;
     if let Some(search) = search {
         println!(
             "search: {} starts, {} distinct optima; kept start {} ({})",
@@ -257,10 +254,6 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
                 r.optimum.map_or("-".to_string(), |o| o.to_string())
             );
         }
-        summary.search = Some(search);
-        summary
-            .write(&out.join("summary.json"))
-            .map_err(|e| e.to_string())?;
     }
     println!(
         "{}: {} after {} iterations in {:.2} s (solve {:.2} s), objective {:.6}",

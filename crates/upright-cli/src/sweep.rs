@@ -13,10 +13,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 use upright_study::study::{Quantity, PARAMETERS};
 use upright_study::sweep_run::{
-    member_dir, polish_sweep, read_existing, read_results, run_member, run_sweep, Member,
-    MemberResult, SweepEvent,
+    member_dir, members_from_columns, polish_sweep, read_existing, read_results, run_member,
+    run_sweep, Member, MemberResult, SweepEvent,
 };
-use upright_study::sweep_table::{sweep_csv, sweep_md};
 
 /// Arguments of `upright sweep`.
 #[derive(Debug, Args)]
@@ -106,17 +105,9 @@ fn members_from_set(set: &[String]) -> Result<Vec<Member>, CliError> {
             .map(|v| Quantity::Text(v.trim().to_string()).si(&name))
             .collect::<Result<Vec<f64>, String>>()
             .map_err(|e| format!("--set: {e}"))?;
-        if let Some((_, first)) = columns.first() {
-            if first.len() != values.len() {
-                return Err(format!("--set `{name}` has {} values, the first parameter {}; give each the same number", values.len(), first.len()).into());
-            }
-        }
         columns.push((name, values));
     }
-    let n = columns.first().map_or(0, |c| c.1.len());
-    Ok((0..n)
-        .map(|i| columns.iter().map(|(k, v)| (k.clone(), v[i])).collect())
-        .collect())
+    members_from_columns(&columns).map_err(|e| format!("--set: {e}").into())
 }
 
 /// Runs `upright sweep`.
@@ -259,14 +250,10 @@ fn write_tables(
     out: &Path,
     results: &[MemberResult],
 ) -> Result<String, CliError> {
-    let csv = sweep_csv(results);
-    std::fs::write(out.join("sweep.csv"), &csv)
-        .map_err(|e| format!("{}: {e}", out.join("sweep.csv").display()))?;
     let title = format!("Sweep of {}", args.study.display());
-    let md = sweep_md(&title, results);
-    std::fs::write(out.join("sweep.md"), &md)
-        .map_err(|e| format!("{}: {e}", out.join("sweep.md").display()))?;
-    Ok(md)
+    Ok(upright_study::sweep_table::write_tables(
+        out, &title, results,
+    )?)
 }
 
 /// `--slurm`: writes the job scripts and submits them (see `sweep_slurm`).

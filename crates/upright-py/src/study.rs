@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use upright_analysis::process::table::parse_table;
 use upright_study::prepare::prepare;
-use upright_study::results::write_results;
+use upright_study::results::write_prediction;
 use upright_study::study::Quantity;
 
 /// A prediction study (the TOML file's structure).
@@ -115,24 +115,20 @@ impl Study {
                     }),
                 }
             };
-            if prepared.study.search.is_search() {
-                let jobs = jobs
-                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-                let each = |_: usize, _: &str, it: &upright_ocp::Iteration| {
-                    report(it);
-                };
-                let (s, summary) =
-                    upright_study::search::search(&prepared, jobs, &|_, _, _| {}, &each)?;
-                let mut written = write_results(&dir, &prepared, &s)?;
-                written.search = Some(summary);
-                written
-                    .write(&dir.join("summary.json"))
-                    .map_err(|e| e.to_string())?;
-            } else {
-                let mut report = report;
-                let solution = prepared.solve(None, Some(&mut report))?;
-                write_results(&dir, &prepared, &solution)?;
-            }
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let each = |_: usize, _: &str, it: &upright_ocp::Iteration| {
+                report(it);
+            };
+            let mut single = report;
+            let (solution, search) = upright_study::search::solve_prediction(
+                &prepared,
+                jobs,
+                &|_, _, _| {},
+                &each,
+                &mut single,
+            )?;
+            write_prediction(&dir, &prepared, &solution, search)?;
             Ok(())
         };
         // The solve runs on a thread of its own while this (main) thread, which alone

@@ -7,8 +7,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use upright_study::study::Quantity;
-use upright_study::sweep_run::{polish_sweep, read_results, run_sweep, Member};
-use upright_study::sweep_table::{sweep_csv, sweep_md};
+use upright_study::sweep_run::{members_from_columns, polish_sweep, read_results, run_sweep};
+use upright_study::sweep_table::write_tables;
 
 /// Runs the sweep of `study` over `parameters` (name -> list of values, every list as
 /// long; numbers in SI units or text with a unit such as `"10deg"`), `jobs` members at a
@@ -41,26 +41,9 @@ pub fn sweep(
                     .map_err(|e| StudyError::new_err(e.to_string()))?,
             );
         }
-        if let Some((first, vals)) = columns.first() {
-            if vals.len() != values.len() {
-                return Err(StudyError::new_err(format!(
-                    "parameter `{name}` has {} values, `{first}` {}; give each the same number",
-                    values.len(),
-                    vals.len()
-                )));
-            }
-        }
         columns.push((name, values));
     }
-    let n = columns.first().map_or(0, |c| c.1.len());
-    if n == 0 {
-        return Err(StudyError::new_err(
-            "nothing to sweep: give at least one value",
-        ));
-    }
-    let members: Vec<Member> = (0..n)
-        .map(|i| columns.iter().map(|(k, v)| (k.clone(), v[i])).collect())
-        .collect();
+    let members = members_from_columns(&columns).map_err(StudyError::new_err)?;
     let mut s = study.inner.clone();
     for (k, v) in &study.parameters {
         s.set_parameter(k, *v)
@@ -85,11 +68,7 @@ pub fn sweep(
                 polish_sweep(&s, &members, &dir, jobs, polish_rounds, &|_| {})?;
             }
             let results = read_results(&members, &dir)?;
-            std::fs::write(dir.join("sweep.csv"), sweep_csv(&results))
-                .map_err(|e| e.to_string())?;
-            let title = format!("Sweep of {}", s.source.display());
-            std::fs::write(dir.join("sweep.md"), sweep_md(&title, &results))
-                .map_err(|e| e.to_string())?;
+            write_tables(&dir, &format!("Sweep of {}", s.source.display()), &results)?;
             Ok(results)
         })
         .map_err(SolveError::new_err)?;

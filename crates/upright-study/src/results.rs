@@ -97,6 +97,24 @@ fn result_files(
     }
 }
 
+/// [`write_results`] of a prediction, with its search's record in `summary.json` when it
+/// came from one.
+pub fn write_prediction(
+    dir: &Path,
+    prepared: &Prepared,
+    solution: &Solution,
+    search: Option<crate::output::SearchSummary>,
+) -> Result<Summary, String> {
+    let mut summary = write_results(dir, prepared, solution)?;
+    if let Some(search) = search {
+        summary.search = Some(search);
+        summary
+            .write(&dir.join("summary.json"))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(summary)
+}
+
 /// Writes the three files of `solution` into `dir` (created) and returns the summary.
 pub fn write_results(
     dir: &Path,

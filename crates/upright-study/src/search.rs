@@ -207,6 +207,24 @@ fn same_optimum(a: &Solution, b: &Solution, ndof: usize) -> bool {
         })
 }
 
+/// A prediction's solve: the study's multi-start search when it has one (`jobs` starts at
+/// once, `done` after each start, `iteration` as each goes), else one solve from its first
+/// guess reporting to `progress`. What `upright predict` and the Python package run.
+pub fn solve_prediction(
+    prepared: &Prepared,
+    jobs: usize,
+    done: &(dyn Fn(&StartRecord, usize, f64) + Sync),
+    iteration: IterationReport<'_>,
+    progress: upright_ocp::Progress<'_>,
+) -> Result<(Solution, Option<SearchSummary>), String> {
+    if prepared.study.search.is_search() {
+        let (s, summary) = search(prepared, jobs, done, iteration)?;
+        Ok((s, Some(summary)))
+    } else {
+        Ok((prepared.solve(None, Some(progress))?, None))
+    }
+}
+
 /// Solves every start of `prepared`'s search on at most `jobs` threads; `done` hears of
 /// each finished start (its record, how many are done, seconds since the search
 /// began), `iteration` of every solver iteration. Returns the kept solution (the lowest converged objective, ties to the lower

@@ -47,6 +47,30 @@ pub fn member_dir(member: &Member) -> String {
         .join("_")
 }
 
+/// The members of a sweep given as columns (parameter name, its values; member k takes
+/// every column's k-th value): an error when the columns differ in length or none has a
+/// value.
+pub fn members_from_columns(columns: &[(String, Vec<f64>)]) -> Result<Vec<Member>, String> {
+    let Some((first, values)) = columns.first() else {
+        return Err("nothing to sweep: give a parameter and its values".into());
+    };
+    for (name, v) in columns {
+        if v.len() != values.len() {
+            return Err(format!(
+                "parameter `{name}` has {} values, `{first}` {}; give each the same number",
+                v.len(),
+                values.len()
+            ));
+        }
+    }
+    if values.is_empty() {
+        return Err(format!("nothing to sweep: `{first}` has no values"));
+    }
+    Ok((0..values.len())
+        .map(|i| columns.iter().map(|(k, v)| (k.clone(), v[i])).collect())
+        .collect())
+}
+
 /// What a sweep reports as it goes.
 #[derive(Debug, Clone)]
 pub enum SweepEvent {

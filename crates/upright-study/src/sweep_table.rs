@@ -251,6 +251,21 @@ pub fn feasible_set_order(results: &[MemberResult]) -> Vec<String> {
     lines
 }
 
+/// Writes `sweep.csv` and `sweep.md` (titled `title`) of `results` into `out`; returns the
+/// markdown.
+pub fn write_tables(
+    out: &std::path::Path,
+    title: &str,
+    results: &[MemberResult],
+) -> Result<String, String> {
+    let csv = out.join("sweep.csv");
+    std::fs::write(&csv, sweep_csv(results)).map_err(|e| format!("{}: {e}", csv.display()))?;
+    let md = sweep_md(title, results);
+    let path = out.join("sweep.md");
+    std::fs::write(&path, &md).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(md)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
