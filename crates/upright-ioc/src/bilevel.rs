@@ -1,7 +1,8 @@
 //! The bilevel loop: the upper level proposes weights, the lower level (supplied by the
 //! caller) predicts and scores them; evaluations run in parallel batches, warm-start from the
 //! nearest weights already evaluated, are appended to a CSV history as they finish, and a
-//! killed run restarts from that history.
+//! killed run restarts from that history. A stop request ([`upright_ocp::stop`]) ends the
+//! run after the batch in flight, whose cut-short solves the history leaves out.
 
 pub use crate::lower::{LowerLevel, LowerOutcome, LowerStatus};
 use crate::optimizer::OptimizerSettings;
@@ -9,6 +10,7 @@ use crate::simplex::{from_simplex, to_simplex};
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
+use upright_ocp::SolveStatus;
 
 /// One evaluation of the upper level, as written to the history.
 #[derive(Debug, Clone, PartialEq)]
@@ -279,7 +281,16 @@ pub fn run_with<L: LowerLevel>(
             .zip(solved)
             .map(|(&i, (o, secs))| (i, o, secs))
             .collect();
+        let stopping = upright_ocp::stop::stop_requested();
+        let mut cut = false;
         for (i, o, secs) in outcomes {
+            // A solve cut short by a stop request is no evaluation of its weights: it and
+            // the rest of its batch are left out of the history (whose rows follow the
+            // batch's order), so the restarted run solves them again.
+            cut |= stopping && o.status == LowerStatus::Solved(SolveStatus::Stopped);
+            if cut {
+                continue;
+            }
             let e = Evaluation {
                 weights: weights[i].clone(),
                 loss: o.loss.unwrap_or(settings.failure_loss),
@@ -296,6 +307,15 @@ pub fn run_with<L: LowerLevel>(
             }
             append(history, d, &e)?;
             results[i] = Some(e);
+        }
+        if stopping {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::Interrupted,
+                format!(
+                    "stopped on request after {} evaluations; the history keeps every finished one and a restart goes on from there",
+                    evaluations.len() + results.iter().filter(|r| r.is_some()).count()
+                ),
+            ));
         }
         for (i, w) in batch_warm.into_iter().enumerate() {
             if let Some(w) = w {

@@ -3,6 +3,7 @@
 //! on numpy arrays, studies and predictions whose files are the command line's.
 
 mod equilibrium;
+mod ioc;
 mod lab;
 mod model;
 mod study;
@@ -43,5 +44,6 @@ fn _upright(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lab::ik, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(equilibrium::equilibrium, m)?)?;
+    m.add_function(wrap_pyfunction!(ioc::ioc, m)?)?;
     Ok(())
 }

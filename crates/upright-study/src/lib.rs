@@ -5,7 +5,8 @@
 //! simulated), the one prediction pipeline ([`prepare`]: parameters, model changes, end
 //! postures, the formulation chosen once, transcription, first guess), the result folder
 //! ([`results`], [`output`]), the multi-start search ([`search`]), sweeps ([`sweep_run`], [`sweep_table`]), the static posture
-//! command ([`static_results`]) and the squat-to-stand IOC case ([`ioc_squat`]). The
+//! command ([`static_results`]), the squat-to-stand IOC case ([`ioc_squat`]) and the
+//! running of IOC study files ([`ioc_run`]). The
 //! processing of measured data and validation are `upright-analysis`'s; the HTML report is
 //! `upright-report`'s, which reads what this crate writes.
 //!
@@ -14,6 +15,7 @@
 //! physics (`upright-model`, `upright-sim`), or the command line (`upright-cli`).
 #![warn(missing_docs)]
 
+pub mod ioc_run;
 pub mod ioc_squat;
 pub mod output;
 pub mod prepare;

@@ -179,3 +179,70 @@ def test_the_stiffness_sweep_example_writes_its_table_and_png(tmp_path):
     png = tmp_path / "knee_moments.png"
     assert png.exists() and png.stat().st_size > 10_000
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+IOC = os.path.join(ROOT, "studies", "ioc_general.toml")
+
+
+def read_history_csv(path):
+    lines = path.read_text().splitlines()
+    rows = [l.split(",") for l in lines[1:]]
+    return lines[0].split(","), rows
+
+
+def test_ioc_is_the_command_lines(tmp_path):
+    cli("ioc", IOC, "--seed", "1", "--budget", "12", "--out", str(tmp_path / "cli"), "--quiet")
+    theirs = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    ours = upright.ioc(IOC, seed=1, budget=12, out=tmp_path / "py")
+    for key in ("weights", "best_loss", "weight_error", "evaluations", "truth", "optimizer"):
+        assert ours[key] == theirs[key], key
+    head, rows = read_history_csv(tmp_path / "cli" / "history.csv")
+    h = ours["history"]
+    assert h["weights"].shape == (12, 4)
+    np.testing.assert_array_equal(h["weights"], np.array([[float(v) for v in r[:4]] for r in rows]))
+    np.testing.assert_array_equal(h["loss"], np.array([float(r[4]) for r in rows]))
+    assert h["status"] == [r[5] for r in rows]
+    assert (tmp_path / "py" / "history.csv").read_text() == (tmp_path / "py" / "history.csv").read_text()
+    # Every seed: the seed's table 5.1, as the command writes it.
+    cli("ioc", IOC, "--budget", "6", "--out", str(tmp_path / "cli-all"), "--quiet")
+    all_seeds = upright.ioc(IOC, budget=6, out=tmp_path / "py-all")
+    assert all_seeds["table"] == (tmp_path / "cli-all" / "table.md").read_text()
+    assert [s["seed"] for s in all_seeds["seeds"]] == [1, 2, 3, 4, 5, 6]
+    assert all(s["history"]["loss"].shape == (6,) for s in all_seeds["seeds"])
+    with pytest.raises(upright.StudyError, match="optimizer"):
+        upright.ioc(IOC, seed=1, optimizer="simplex")
+    with pytest.raises(upright.StudyError, match="cannot read"):
+        upright.ioc(os.path.join(ROOT, "studies", "no_such_ioc.toml"))
+
+
+def test_ctrl_c_ends_an_ioc_run_that_then_goes_on_to_the_same_answer(tmp_path):
+    cli("ioc", IOC, "--seed", "1", "--out", str(tmp_path / "cli"), "--quiet")
+    theirs = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    threading.Timer(1.0, _thread.interrupt_main).start()
+    with pytest.raises(KeyboardInterrupt, match="stopped"):
+        upright.ioc(IOC, seed=1, out=tmp_path / "py")
+    _, rows = read_history_csv(tmp_path / "py" / "history.csv")
+    assert 0 < len(rows) < 100, "stopped part way"
+    assert all(r[5] != "stopped" for r in rows), "no cut-short solve in the history"
+    ours = upright.ioc(IOC, seed=1, out=tmp_path / "py")
+    assert ours["evaluations"] == 100
+    assert ours["weights"] == theirs["weights"] and ours["best_loss"] == theirs["best_loss"]
+
+
+def test_a_solution_opens_as_a_moco_trajectory(tmp_path):
+    osim = pytest.importorskip(
+        "opensim", reason="the opensim package is not installed (pip install opensim; .ci/run tries)"
+    )
+    result = upright.Study.from_file(STUDY).predict(intervals=10)
+    result.write(tmp_path)
+    traj = osim.MocoTrajectory(str(tmp_path / "solution.sto"))
+    t = np.array(traj.getTimeMat())
+    np.testing.assert_array_equal(t, result.series["time"])
+    states = list(traj.getStateNames())
+    controls = list(traj.getControlNames())
+    assert "/jointset/hip_l/hip_flexion_l/value" in states and "/forceset/knee_angle_r_act" in controls
+    assert traj.getNumDerivatives() == 10, "the implicit formulation's accelerations"
+    for name in states:
+        np.testing.assert_allclose(np.array(traj.getStateMat(name)), result.series[name], rtol=0, atol=1e-12, err_msg=name)
+    for name in controls:
+        np.testing.assert_allclose(np.array(traj.getControlMat(name)), result.series[name], rtol=0, atol=1e-12, err_msg=name)

@@ -11,6 +11,6 @@ Every error is an ``upright.Error`` (``ModelError``, ``StudyError``, ``SolveErro
 carrying upright's message with file and line.
 """
 
-from ._upright import Error, Model, ModelError, Result, SolveError, Study, StudyError, equilibrium, ik, sweep
+from ._upright import Error, Model, ModelError, Result, SolveError, Study, StudyError, equilibrium, ik, ioc, sweep
 
-__all__ = ["Error", "Model", "ModelError", "Result", "SolveError", "Study", "StudyError", "equilibrium", "ik", "sweep"]
+__all__ = ["Error", "Model", "ModelError", "Result", "SolveError", "Study", "StudyError", "equilibrium", "ik", "ioc", "sweep"]

@@ -112,3 +112,22 @@ def equilibrium(
     out: Optional[Union[str, PathLike]] = None,
 ) -> Dict[str, Any]:
     """A static posture, as ``upright equilibrium`` finds it (its equilibrium.json)."""
+
+def ioc(
+    study: Union[str, PathLike],
+    seed: Optional[int] = None,
+    out: Optional[Union[str, PathLike]] = None,
+    optimizer: Optional[str] = None,
+    budget: Optional[int] = None,
+    jobs: Optional[int] = None,
+    progress: bool = False,
+) -> Dict[str, Any]:
+    """Inverse optimal control on a study file, as ``upright ioc`` runs it.
+
+    The general case or the squat-to-stand, for ``seed`` or (None) every seed of the
+    study, into ``out`` (default: a scratch folder) with the command's files. Returns
+    summary.json as a dict plus ``out``, ``table`` (every-seed runs) and each seed's
+    ``history`` (``weights``, ``loss``, ``iterations``, ``seconds`` as numpy arrays,
+    ``status`` as a list). A folder holding a history is gone on from; Ctrl-C ends the
+    run after the solves in flight (KeyboardInterrupt), the history kept.
+    """
