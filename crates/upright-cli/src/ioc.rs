@@ -94,37 +94,19 @@ pub fn run(args: &IocArgs) -> Result<ExitCode, CliError> {
     }
     if args.identifiability {
         let truth = file.truth();
-        let at = args.at.as_deref().unwrap_or(truth);
-        return match &file {
-            IocFile::General { case, .. } => {
-                let residual = |w: &[f64]| case.residual(w);
-                identifiability(
-                    args,
-                    &Probe {
-                        truth,
-                        at,
-                        names: file.goal_names(),
-                        residual: &residual,
-                        units: "fraction of each state's range",
-                        noise: None,
-                    },
-                )
-            }
-            IocFile::Squat { case, .. } => {
-                let residual = |w: &[f64]| case.residual(w);
-                identifiability(
-                    args,
-                    &Probe {
-                        truth,
-                        at,
-                        names: file.goal_names(),
-                        residual: &residual,
-                        units: "RMS / range, loss-weighted over the compared signals",
-                        noise: Some(case.residual_noise()),
-                    },
-                )
-            }
-        };
+        let residual = |w: &[f64]| file.residual(w);
+        let (units, noise) = file.residual_units();
+        return identifiability(
+            args,
+            &Probe {
+                truth,
+                at: args.at.as_deref().unwrap_or(truth),
+                names: file.goal_names(),
+                residual: &residual,
+                units,
+                noise,
+            },
+        );
     }
     let options = IocOptions {
         seed: args.seed,

@@ -1,6 +1,7 @@
 //! `upright.ioc`: inverse optimal control on a study file, as `upright ioc` runs it (the
 //! same files, the same numbers), with Ctrl-C ending the run restartably.
 
+use crate::interrupt::run_stoppable;
 use crate::study::scratch;
 use crate::{SolveError, StudyError};
 use numpy::{PyArray1, PyArray2};
@@ -8,7 +9,6 @@ use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
 use upright_ioc::bilevel::BilevelResult;
 use upright_ioc::OptimizerKind;
 use upright_study::ioc_run::{IocFile, IocOptions, IocOutcome, LocalRunner};
@@ -131,27 +131,8 @@ pub fn ioc<'py>(
     let file = py
         .allow_threads(|| IocFile::read(&study, !progress))
         .map_err(StudyError::new_err)?;
-    let interrupted = AtomicBool::new(false);
-    upright_ocp::stop::clear_stop();
-    // As in Study.predict: the run on a thread of its own, this (main) thread turning
-    // Ctrl-C into upright's stop request.
-    let outcome = py.allow_threads(|| {
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(|| file.run(&options, &dir, &LocalRunner));
-            while !worker.is_finished() {
-                std::thread::sleep(std::time::Duration::from_millis(50));
-                if Python::with_gil(|py| py.check_signals().is_err()) {
-                    interrupted.store(true, Ordering::SeqCst);
-                    upright_ocp::stop::request_stop();
-                }
-            }
-            worker
-                .join()
-                .unwrap_or_else(|_| Err("the run panicked".to_string()))
-        })
-    });
-    upright_ocp::stop::clear_stop();
-    if interrupted.load(Ordering::SeqCst) {
+    let (outcome, interrupted) = run_stoppable(py, || file.run(&options, &dir, &LocalRunner));
+    if interrupted {
         return Err(PyKeyboardInterrupt::new_err(format!(
             "the run was stopped; its history is in {} (run again into that folder to go on)",
             dir.display()

@@ -3,6 +3,7 @@
 //! on numpy arrays, studies and predictions whose files are the command line's.
 
 mod equilibrium;
+mod interrupt;
 mod ioc;
 mod lab;
 mod model;

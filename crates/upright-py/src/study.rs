@@ -2,13 +2,14 @@
 //! solve or multi-start search, result files), returning the files' contents as Python
 //! objects and numpy arrays.
 
+use crate::interrupt::run_stoppable;
 use crate::{SolveError, StudyError};
 use numpy::IntoPyArray;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use upright_analysis::process::table::parse_table;
 use upright_study::prepare::prepare;
 use upright_study::results::write_prediction;
@@ -100,9 +101,7 @@ impl Study {
             }
         }
         let parameters = self.parameters.clone();
-        let interrupted = AtomicBool::new(false);
         let dir = scratch();
-        upright_ocp::stop::clear_stop();
         let solve = || -> Result<(), String> {
             let prepared = prepare(&study, &parameters)?;
             let report = |it: &upright_ocp::Iteration| -> bool {
@@ -117,8 +116,11 @@ impl Study {
             };
             let jobs =
                 jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            // In a multi-start search a false return stops every start, as Ctrl-C does.
             let each = |_: usize, _: &str, it: &upright_ocp::Iteration| {
-                report(it);
+                if !report(it) {
+                    upright_ocp::stop::request_stop();
+                }
             };
             let mut single = report;
             let (solution, search) = upright_study::search::solve_prediction(
@@ -131,26 +133,8 @@ impl Study {
             write_prediction(&dir, &prepared, &solution, search)?;
             Ok(())
         };
-        // The solve runs on a thread of its own while this (main) thread, which alone
-        // sees Python's signals, watches for Ctrl-C and turns it into upright's stop
-        // request: every running solve then ends at its next iteration, files written.
-        let outcome = py.allow_threads(|| {
-            std::thread::scope(|scope| {
-                let worker = scope.spawn(solve);
-                while !worker.is_finished() {
-                    std::thread::sleep(std::time::Duration::from_millis(50));
-                    if Python::with_gil(|py| py.check_signals().is_err()) {
-                        interrupted.store(true, Ordering::SeqCst);
-                        upright_ocp::stop::request_stop();
-                    }
-                }
-                worker
-                    .join()
-                    .unwrap_or_else(|_| Err("the solve panicked".to_string()))
-            })
-        });
-        upright_ocp::stop::clear_stop();
-        if interrupted.load(Ordering::SeqCst) {
+        let (outcome, interrupted) = run_stoppable(py, solve);
+        if interrupted {
             // The files of the stopped solve are kept, as the command line keeps them.
             return Err(PyKeyboardInterrupt::new_err(format!(
                 "the solve was stopped; its files are in {}",

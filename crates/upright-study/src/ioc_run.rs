@@ -113,6 +113,27 @@ impl IocFile {
         }
     }
 
+    /// The residual the upper level's loss is the norm of, at `weights` (for the
+    /// identifiability analysis).
+    pub fn residual(&self, weights: &[f64]) -> Result<Vec<f64>, String> {
+        match self {
+            Self::General { case, .. } => case.residual(weights),
+            Self::Squat { case, .. } => case.residual(weights),
+        }
+    }
+
+    /// What [`IocFile::residual`]'s RMS is measured in, and the measurements' noise in
+    /// those units when they have any.
+    pub fn residual_units(&self) -> (&'static str, Option<f64>) {
+        match self {
+            Self::General { .. } => ("fraction of each state's range", None),
+            Self::Squat { case, .. } => (
+                "RMS / range, loss-weighted over the compared signals",
+                Some(case.residual_noise()),
+            ),
+        }
+    }
+
     /// What the table calls the case.
     pub fn title(&self) -> &'static str {
         match self {

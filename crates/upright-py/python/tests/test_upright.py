@@ -246,3 +246,23 @@ def test_a_solution_opens_as_a_moco_trajectory(tmp_path):
         np.testing.assert_allclose(np.array(traj.getStateMat(name)), result.series[name], rtol=0, atol=1e-12, err_msg=name)
     for name in controls:
         np.testing.assert_allclose(np.array(traj.getControlMat(name)), result.series[name], rtol=0, atol=1e-12, err_msg=name)
+
+
+def test_a_false_progress_return_stops_every_start_of_a_search():
+    tomllib = pytest.importorskip("tomllib", reason="tomllib needs Python 3.11")
+    with open(STUDY, "rb") as f:
+        d = tomllib.load(f)
+    d["model"] = MODEL
+    d["search"]["starts"] = 2
+    d["mesh"]["intervals"] = 10
+    calls = []
+
+    def progress(iteration, objective, infeasibility):
+        calls.append(iteration)
+        return len(calls) < 5
+
+    result = upright.Study.from_dict(d).predict(progress=progress)
+    assert result.status == "stopped" and not result.converged
+    starts = result.summary["search"]["starts"]
+    assert len(starts) == 2 and all(s["status"] == "stopped" for s in starts), starts
+    assert len(calls) < 40, "the search ended soon after the callback said stop"
