@@ -10,6 +10,7 @@
 
 use crate::lower::{LowerLevel, LowerOutcome, LowerStatus};
 use serde::{Deserialize, Serialize};
+use std::sync::{Arc, OnceLock};
 use upright_ocp::problems::ioc_lower::{self, IocLower};
 use upright_ocp::{
     MidpointControls, NlpStart, Ocp, Scheme, SolverSettings, Trajectory, Transcription,
@@ -44,6 +45,9 @@ pub struct GeneralCase {
     data_guess: Trajectory,
     /// Range of each target state (for normalisation).
     range: [f64; 3],
+    /// The lower-level problem, transcribed and probed once at the first solve; every
+    /// solve uses a copy with its own weights ([`Transcription::with_weights`]).
+    problem: OnceLock<Option<Arc<Transcription<IocLower>>>>,
 }
 
 impl GeneralCase {
@@ -53,6 +57,18 @@ impl GeneralCase {
         // Solves of a batch already run on all cores; one solve stays on its thread.
         ts.parallel = upright_ocp::Parallelism::Never;
         Transcription::new(Ocp::new(ioc_lower::spec(w), IocLower).ok()?, ts).ok()
+    }
+
+    /// The lower-level problem with weights `w`: a copy of the problem built once, or
+    /// `None` when the weights make no valid problem.
+    fn problem(&self, w: [f64; 4]) -> Option<Transcription<IocLower>> {
+        self.problem
+            .get_or_init(|| {
+                Self::transcription(self.intervals, ioc_lower::TRUE_WEIGHTS).map(Arc::new)
+            })
+            .as_ref()?
+            .with_weights(&w, &[])
+            .ok()
     }
 
     /// Generates the ground truth with weights `truth` on `intervals` Hermite-Simpson
@@ -101,6 +117,7 @@ impl GeneralCase {
                 parameters: Vec::new(),
             },
             range,
+            problem: OnceLock::new(),
         }
     }
 
@@ -136,7 +153,8 @@ impl GeneralCase {
                 weights.len()
             ));
         };
-        let t = Self::transcription(self.intervals, [*a, *b, *c, *d])
+        let t = self
+            .problem([*a, *b, *c, *d])
             .ok_or_else(|| format!("weights {weights:?} make no valid problem"))?;
         let s = t
             .solve(&self.data_guess, &self.solver)
@@ -187,7 +205,7 @@ impl LowerLevel for GeneralCase {
         let [a, b, c, d] = weights else {
             return failed("wrong-number-of-weights");
         };
-        let Some(t) = Self::transcription(self.intervals, [*a, *b, *c, *d]) else {
+        let Some(t) = self.problem([*a, *b, *c, *d]) else {
             return failed("invalid-weights");
         };
         let result = match (self.start, warm) {

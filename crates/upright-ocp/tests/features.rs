@@ -12,6 +12,7 @@ use upright_ocp::{
 
 /// The cart-pole written implicitly: accelerations are controls ("derivative variables"),
 /// and the equations of motion are a residual path constraint `M(q) a - rhs = 0`.
+#[derive(Clone)]
 struct ImplicitCartPole(cart_pole::CartPole);
 
 impl OcpFunctions for ImplicitCartPole {
@@ -237,4 +238,72 @@ fn parallel_evaluation_gives_the_same_derivatives() {
     assert_eq!(a.jacobian_structure(), b.jacobian_structure());
     assert_eq!(values(&a), values(&b));
     assert!(values(&a).1.iter().any(|&v| v != 0.0));
+}
+
+/// A copy made with [`Transcription::with_weights`] solves exactly as a problem built
+/// afresh with those weights: the same iterations, objective and trajectory, bit for bit
+/// (with and without the probed sparse local patterns).
+#[test]
+fn a_copy_with_other_weights_solves_as_a_fresh_build() {
+    let solver = SolverSettings::default();
+    let ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 20);
+    let built = Transcription::new(
+        Ocp::new(
+            ioc_lower::spec(ioc_lower::TRUE_WEIGHTS),
+            ioc_lower::IocLower,
+        )
+        .unwrap(),
+        ts.clone(),
+    )
+    .unwrap();
+    // Solve the template first: a solve leaves state behind that a copy must not inherit.
+    built.solve(&ioc_lower::guess(), &solver).unwrap();
+    let w = [0.4, 0.05, 0.25, 0.3];
+    let copy = built.with_weights(&w, &[]).unwrap();
+    let fresh = Transcription::new(
+        Ocp::new(ioc_lower::spec(w), ioc_lower::IocLower).unwrap(),
+        ts,
+    )
+    .unwrap();
+    let (a, b) = (
+        copy.solve(&ioc_lower::guess(), &solver).unwrap(),
+        fresh.solve(&ioc_lower::guess(), &solver).unwrap(),
+    );
+    assert!(a.converged());
+    assert_eq!(a.iterations, b.iterations);
+    assert_eq!(a.objective.to_bits(), b.objective.to_bits());
+    assert_eq!(a.trajectory(), b.trajectory());
+    assert!(built.with_weights(&[f64::NAN, 0.1, 0.1, 0.1], &[]).is_err());
+    assert!(built.with_weights(&[0.1, 0.1], &[]).is_err());
+
+    // The implicit cart-pole with probed local patterns, effort weight 1 -> 3.
+    let spec = cart_pole::spec(20.0)
+        .derivative_control("x_acceleration", Bounds::symmetric(1e3))
+        .derivative_control("theta_acceleration", Bounds::symmetric(1e3))
+        .path_constraint("cart_residual", Bounds::fixed(0.0))
+        .path_constraint("pole_residual", Bounds::fixed(0.0));
+    let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 30);
+    ts.midpoint_controls = MidpointControls::Free;
+    ts.sparse_local_patterns = true;
+    let f = ImplicitCartPole(cart_pole::CartPole::default());
+    let guess = Trajectory::linear(
+        0.0,
+        2.0,
+        &[0.0, 0.0, 0.0, 0.0],
+        &[1.0, PI, 0.0, 0.0],
+        &[0.0, 0.0, 0.0],
+        &[],
+    );
+    let built = Transcription::new(Ocp::new(spec.clone(), f.clone()).unwrap(), ts.clone()).unwrap();
+    let copy = built.with_weights(&[3.0], &[]).unwrap();
+    let mut fresh = Transcription::new(Ocp::new(spec, f).unwrap(), ts).unwrap();
+    fresh.set_weights(&[3.0], &[]).unwrap();
+    let (a, b) = (
+        copy.solve(&guess, &solver).unwrap(),
+        fresh.solve(&guess, &solver).unwrap(),
+    );
+    assert!(a.converged());
+    assert_eq!(a.iterations, b.iterations);
+    assert_eq!(a.objective.to_bits(), b.objective.to_bits());
+    assert_eq!(a.trajectory(), b.trajectory());
 }

@@ -65,6 +65,19 @@ struct Cache {
     je: Vec<f64>,
 }
 
+impl Cache {
+    /// An empty cache with room for `npts` points of a problem of dimensions `dims`.
+    fn sized(npts: usize, dims: Dims) -> Self {
+        Self {
+            o: vec![0.0; npts * dims.no_point()],
+            jo: vec![0.0; npts * dims.no_point() * dims.nz_point()],
+            e: vec![0.0; dims.no_end()],
+            je: vec![0.0; dims.no_end() * dims.nz_end()],
+            ..Default::default()
+        }
+    }
+}
+
 /// Time spent in problem functions and their derivatives.
 #[derive(Debug, Default)]
 pub(crate) struct EvalTimer {
@@ -179,14 +192,7 @@ impl<F: OcpFunctions> Transcription<F> {
         for index in 0..dims.ne {
             rows.push(Row::Endpoint { index });
         }
-        let npts = grid.len();
-        let cache = Cache {
-            o: vec![0.0; npts * dims.no_point()],
-            jo: vec![0.0; npts * dims.no_point() * dims.nz_point()],
-            e: vec![0.0; dims.no_end()],
-            je: vec![0.0; dims.no_end() * dims.nz_end()],
-            ..Default::default()
-        };
+        let cache = Cache::sized(grid.len(), dims);
         let mut t = Self {
             ocp,
             settings,
@@ -221,6 +227,39 @@ impl<F: OcpFunctions> Transcription<F> {
         t.cache = Mutex::new(cache);
         t.setup_seconds = start.elapsed().as_secs_f64();
         Ok(t)
+    }
+
+    /// This problem with other cost weights (spec order), built without probing again:
+    /// the layout, rows and the sparsity found at set-up are copied (none of them depends
+    /// on the weights), the caches start empty, and the Hessian plans are found again at
+    /// the copy's first Hessian, from its own start, as a fresh build would. So a solve of
+    /// the copy gives the numbers of a solve of `Transcription::new` with those weights,
+    /// bit for bit, for the set-up time of a copy (the lower levels of a bilevel loop
+    /// solve one problem at many weights).
+    pub fn with_weights(&self, integral: &[f64], endpoint: &[f64]) -> Result<Self, OcpError>
+    where
+        F: Clone,
+    {
+        let start = Instant::now();
+        let mut ocp = self.ocp.clone();
+        ocp.set_weights(integral, endpoint)?;
+        Ok(Self {
+            ocp,
+            settings: self.settings.clone(),
+            grid: self.grid.clone(),
+            dims: self.dims,
+            rows: self.rows.clone(),
+            jac: self.jac.clone(),
+            hes: self.hes.clone(),
+            cache: Mutex::new(Cache::sized(self.grid.len(), self.dims)),
+            timer: EvalTimer::default(),
+            setup_seconds: start.elapsed().as_secs_f64(),
+            parallel_now: AtomicBool::new(self.settings.parallel == Parallelism::Always),
+            plans: OnceLock::new(),
+            tape_directions: OnceLock::new(),
+            dynamics_pattern: self.dynamics_pattern.clone(),
+            local_patterns: self.local_patterns.clone(),
+        })
     }
 
     /// Whether entry `(output o, local variable a)` of a point's Jacobian may be nonzero.

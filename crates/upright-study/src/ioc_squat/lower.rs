@@ -17,6 +17,7 @@ use super::data::{
 use super::study::SquatIocStudy;
 use crate::prepare::prepare;
 use crate::study::Study;
+use std::sync::{Arc, OnceLock};
 use upright_ioc::bilevel::{LowerLevel, LowerOutcome, LowerStatus};
 use upright_ioc::general::LowerStart;
 use upright_ocp::{
@@ -41,6 +42,9 @@ struct Predictor {
     goals: Vec<String>,
     /// Coordinates of the model.
     ndof: usize,
+    /// The problem, transcribed and probed once at the first prediction; every
+    /// prediction solves a copy with its own weights ([`Transcription::with_weights`]).
+    problem: OnceLock<Result<Arc<Transcription<MuscleDriven>>, String>>,
 }
 
 impl Predictor {
@@ -50,10 +54,19 @@ impl Predictor {
             .zip(self.functions.goals())
             .map(|(&w, g)| g.factor_with(w))
             .collect();
-        let spec = self.functions.spec(&self.task);
-        let mut ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
-        ocp.set_weights(&factors, &[]).map_err(|e| e.to_string())?;
-        let t = Transcription::new(ocp, self.transcription.clone()).map_err(|e| e.to_string())?;
+        let t = self
+            .problem
+            .get_or_init(|| {
+                let spec = self.functions.spec(&self.task);
+                let ocp = Ocp::new(spec, self.functions.clone()).map_err(|e| e.to_string())?;
+                Transcription::new(ocp, self.transcription.clone())
+                    .map(Arc::new)
+                    .map_err(|e| e.to_string())
+            })
+            .as_ref()
+            .map_err(Clone::clone)?
+            .with_weights(&factors, &[])
+            .map_err(|e| e.to_string())?;
         match warm {
             Some(w) => t.solve_from(w, &self.solver, None, 0.0),
             None => t.solve(&self.guess, &self.solver),
@@ -212,6 +225,7 @@ impl SquatCase {
             guess: p.guess.clone(),
             goals: study.goals.iter().map(|g| g.name().to_string()).collect(),
             ndof: n,
+            problem: OnceLock::new(),
         };
         let sol = predictor
             .predict(&s.truth.weights, None)
