@@ -9,6 +9,23 @@ pub struct CubicSpline {
     m: Vec<f64>,
 }
 
+/// One knot interval of a [`CubicSpline`]: its ends, values and second derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Start of the interval.
+    pub t0: f64,
+    /// End of the interval.
+    pub t1: f64,
+    /// Value at `t0`.
+    pub y0: f64,
+    /// Value at `t1`.
+    pub y1: f64,
+    /// Second derivative at `t0`.
+    pub m0: f64,
+    /// Second derivative at `t1`.
+    pub m1: f64,
+}
+
 impl CubicSpline {
     /// Through the points `(t_i, y_i)`; `t` strictly increasing, at least 2 points.
     pub fn new(t: &[f64], y: &[f64]) -> Option<Self> {
@@ -60,16 +77,35 @@ impl CubicSpline {
 
     /// Value and first derivative at `x` (extrapolated from the end intervals outside).
     pub fn eval(&self, x: f64) -> (f64, f64) {
-        let i = self.interval(x);
-        let h = self.t[i + 1] - self.t[i];
-        let (a, b) = ((self.t[i + 1] - x) / h, (x - self.t[i]) / h);
-        let (m0, m1) = (self.m[i], self.m[i + 1]);
-        let v = a * self.y[i]
-            + b * self.y[i + 1]
-            + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-        let d = (self.y[i + 1] - self.y[i]) / h - (3.0 * a * a - 1.0) * h * m0 / 6.0
-            + (3.0 * b * b - 1.0) * h * m1 / 6.0;
+        let s = self.segment(x);
+        let h = s.t1 - s.t0;
+        let (a, b) = ((s.t1 - x) / h, (x - s.t0) / h);
+        let v =
+            a * s.y0 + b * s.y1 + ((a * a * a - a) * s.m0 + (b * b * b - b) * s.m1) * h * h / 6.0;
+        let d = (s.y1 - s.y0) / h - (3.0 * a * a - 1.0) * h * s.m0 / 6.0
+            + (3.0 * b * b - 1.0) * h * s.m1 / 6.0;
         (v, d)
+    }
+
+    /// The knot interval that holds `x` (the first or last one outside the knots), for
+    /// evaluating the spline in another number type: on `[t0, t1]`, with `h = t1 - t0`,
+    /// `a = (t1 - x) / h` and `b = (x - t0) / h`, the value is
+    /// `a y0 + b y1 + ((a³ - a) m0 + (b³ - b) m1) h² / 6`.
+    pub fn segment(&self, x: f64) -> Segment {
+        let i = self.interval(x);
+        Segment {
+            t0: self.t[i],
+            t1: self.t[i + 1],
+            y0: self.y[i],
+            y1: self.y[i + 1],
+            m0: self.m[i],
+            m1: self.m[i + 1],
+        }
+    }
+
+    /// The first and last knots.
+    pub fn span(&self) -> (f64, f64) {
+        (self.t[0], self.t[self.t.len() - 1])
     }
 
     /// Second derivative at `x` (piecewise linear between the knots; the end intervals'

@@ -382,6 +382,7 @@ impl OcpFunctions for MuscleDriven {
         let values = self.values_at(p);
         let point = GoalPoint {
             model: &self.model,
+            time: p.t,
             q: &p.x[..n],
             speeds: &p.x[n..2 * n],
             accelerations: &p.u[nm + na..nm + na + n],

@@ -371,6 +371,7 @@ impl OcpFunctions for TorqueDriven {
         let na = self.model.actuators.len();
         let point = GoalPoint {
             model: &self.model,
+            time: p.t,
             q: &p.x[..n],
             speeds: &p.x[n..2 * n],
             accelerations: &p.u[na..na + n],

@@ -18,10 +18,12 @@ pub mod squared_accelerations;
 pub mod squared_activations;
 pub mod squared_tendon_force_derivatives;
 pub mod squared_tendon_forces;
+pub mod state_tracking;
 pub mod torque_rate;
 
 use crate::capability::Capability;
 use serde::Deserialize;
+use std::path::{Path, PathBuf};
 use upright_model::Model;
 use upright_scalar::Scalar;
 
@@ -29,6 +31,8 @@ use upright_scalar::Scalar;
 pub struct GoalPoint<'a, S> {
     /// The model.
     pub model: &'a Model,
+    /// Time (s).
+    pub time: S,
     /// Generalised coordinates (rad or m).
     pub q: &'a [S],
     /// Generalised speeds (rad/s or m/s).
@@ -85,6 +89,14 @@ pub trait Goal: Clone + std::fmt::Debug + PartialEq + Send + Sync {
     /// the message names the parameter, its value and what is accepted.
     fn check(&self) -> Result<(), String> {
         Ok(())
+    }
+    /// Resolves the file paths the goal names (relative to the study file) with
+    /// `resolve`. By default the goal names none.
+    fn resolve_paths(&mut self, _resolve: &dyn Fn(&Path) -> PathBuf) {}
+    /// The time span the bound goal covers (a reference table's), if it is limited: a
+    /// motion outside it is refused. By default unlimited.
+    fn time_span(_bound: &Self::Bound) -> Option<(f64, f64)> {
+        None
     }
     /// Resolves the goal against a formulation; the message names what is missing and
     /// what the model has. By default nothing needs resolving.
@@ -174,6 +186,10 @@ macro_rules! registry {
             fn check_own(&self) -> Result<(), String> {
                 match self { $(Self::$variant(g) => g.check(),)* }
             }
+            /// Resolves the file paths the goal names with `resolve`.
+            pub fn resolve_paths(&mut self, resolve: &dyn Fn(&Path) -> PathBuf) {
+                match self { $(Self::$variant(g) => g.resolve_paths(resolve),)* }
+            }
             /// Binds the goal to a formulation.
             pub fn bind(&self, context: &GoalContext<'_>) -> Result<BoundGoal, String> {
                 match self {
@@ -186,6 +202,10 @@ macro_rules! registry {
             /// The goal's description.
             pub fn goal(&self) -> AnyGoal {
                 match self { $(Self::$variant(g, _) => AnyGoal::$variant(g.clone()),)* }
+            }
+            /// The time span the goal covers, if limited (see [`Goal::time_span`]).
+            pub fn time_span(&self) -> Option<(f64, f64)> {
+                match self { $(Self::$variant(_, b) => <$module::$ty as Goal>::time_span(b),)* }
             }
             /// The integrand at one point (unweighted).
             pub fn integrand<S: Scalar>(&self, point: &GoalPoint<'_, S>) -> S {
@@ -274,6 +294,7 @@ registry! {
     SquaredTendonForceDerivatives(squared_tendon_force_derivatives::SquaredTendonForceDerivatives),
     TorqueRate(torque_rate::TorqueRate),
     PassiveMoments(passive_moments::PassiveMoments),
+    StateTracking(state_tracking::StateTracking),
 }
 
 #[cfg(test)]

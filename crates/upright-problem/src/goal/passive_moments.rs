@@ -150,6 +150,7 @@ mod tests {
         let speeds = vec![0.0; q.len()];
         let point = GoalPoint {
             model: &m,
+            time: 0.0,
             q: &q,
             speeds: &speeds,
             accelerations: &speeds,

@@ -210,6 +210,16 @@ fn prepare_with(
         statics,
         guess_activation: task_spec.guess_activation,
     };
+    for g in formulation.goals() {
+        if let Some((from, to)) = g.time_span() {
+            if from > 0.0 || to < dmax {
+                return Err(format!(
+                    "{file}: goal `{}`: its reference covers t = {from} to {to} s, the motion runs from 0 to {dmax} s: accepted a reference covering the whole motion",
+                    g.name()
+                ));
+            }
+        }
+    }
     let spec = formulation.spec(&task);
     let ts = formulation.transcription_settings(mesh.scheme, mesh.intervals);
     let ocp = Ocp::new(spec, formulation).map_err(|e| format!("{file}: {e}"))?;
