@@ -10,6 +10,9 @@ use std::time::Instant;
 use upright_model::dynamics::{inverse_dynamics, inverse_dynamics_into, ForceSet, InverseDynamics};
 use upright_model::{read_file, Model, ReadOptions, Scalar};
 
+#[path = "support/mod.rs"]
+mod support;
+
 /// Best of five runs of `iters` calls: (fresh result each call, reused workspace), s/call.
 fn time<S: Scalar>(model: &Model, q: &[S], u: &[S], a: &[S], iters: u32) -> (f64, f64) {
     let set = ForceSet::default();
@@ -57,15 +60,7 @@ fn main() {
     let a: Vec<f64> = (0..n).map(|i| (i as f64).cos()).collect();
     let t64 = time(&model, &q, &u, &a, 20_000);
     type D = DualSVec64<8>;
-    let qd: Vec<D> = (0..n)
-        .map(|i| {
-            if i < 8 {
-                D::from_re(q[i]).derivative(i)
-            } else {
-                D::from_re(q[i])
-            }
-        })
-        .collect();
+    let qd: Vec<D> = support::seeded(&q);
     let ud: Vec<D> = u.iter().map(|&v| D::from_re(v)).collect();
     let ad: Vec<D> = a.iter().map(|&v| D::from_re(v)).collect();
     let td = time(&model, &qd, &ud, &ad, 5_000);

@@ -6,34 +6,16 @@
 
 use num_dual::Dual64;
 use std::hint::black_box;
-use std::path::PathBuf;
-use std::time::Instant;
 use upright_model::dynamics::kinematics;
 use upright_model::path::{moment_arms, muscle_lengths, PathValues};
-use upright_model::{read_file, ReadOptions};
 
-/// Best of five runs of `iters` calls of `f`, seconds per call.
-fn time(iters: u32, mut f: impl FnMut()) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..5 {
-        let t = Instant::now();
-        for _ in 0..iters {
-            f();
-        }
-        best = best.min(t.elapsed().as_secs_f64() / f64::from(iters));
-    }
-    best
-}
+#[path = "support/mod.rs"]
+mod support;
+use support::best_of_five as time;
 
 fn main() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/models/squatToStand_3dof9musc.osim");
-    let model = match read_file(&path, ReadOptions::default()) {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("cannot load {}: {e}", path.display());
-            return;
-        }
+    let Some(model) = support::squat_model() else {
+        return;
     };
     // A mid-squat pose (hip, knee flexed; ankle dorsiflexed), in the model's dof order.
     let q: Vec<f64> = model

@@ -8,10 +8,9 @@
 
 use num_dual::DualSVec64;
 use std::hint::black_box;
-use std::path::PathBuf;
 use std::time::Instant;
 use upright_model::muscle::{DeGrooteFregly, MuscleState, TendonDynamicsMode};
-use upright_model::{read_file, ReadOptions, Scalar};
+use upright_model::Scalar;
 
 /// One evaluation of every muscle: outputs and activation derivative.
 fn all<S: Scalar>(muscles: &[DeGrooteFregly], states: &[MuscleState<S>], e: S) -> S {
@@ -37,15 +36,12 @@ fn time<S: Scalar>(muscles: &[DeGrooteFregly], states: &[MuscleState<S>], iters:
     best
 }
 
+#[path = "support/mod.rs"]
+mod support;
+
 fn main() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/models/squatToStand_3dof9musc.osim");
-    let model = match read_file(&path, ReadOptions::default()) {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("cannot load {}: {e}", path.display());
-            return;
-        }
+    let Some(model) = support::squat_model() else {
+        return;
     };
     let mut base = Vec::new();
     for m in &model.muscles {

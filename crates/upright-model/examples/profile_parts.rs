@@ -9,6 +9,9 @@ use std::time::Instant;
 use upright_model::dynamics::{contact_forces, inverse_dynamics, kinematics, ForceSet};
 use upright_model::{read_file, Model, ReadOptions, Scalar};
 
+#[path = "../benches/support/mod.rs"]
+mod support;
+
 fn per_call(iters: u32, mut f: impl FnMut()) -> f64 {
     let t = Instant::now();
     for _ in 0..iters {
@@ -52,15 +55,7 @@ fn main() {
     let a: Vec<f64> = (0..n).map(|i| (i as f64).cos()).collect();
     split("f64", &m, &q, &u, &a);
     type D = DualSVec64<8>;
-    let qd: Vec<D> = (0..n)
-        .map(|i| {
-            if i < 8 {
-                D::from_re(q[i]).derivative(i)
-            } else {
-                D::from_re(q[i])
-            }
-        })
-        .collect();
+    let qd: Vec<D> = support::seeded(&q);
     let ud: Vec<D> = u.iter().map(|&v| D::from_re(v)).collect();
     let ad: Vec<D> = a.iter().map(|&v| D::from_re(v)).collect();
     split("DualSVec64<8>", &m, &qd, &ud, &ad);
