@@ -15,7 +15,7 @@
 //! ...
 //! ```
 
-use crate::process::table::{parse_keyed_table, TableError};
+use crate::process::table::{names_line, parse_keyed_table, TableError};
 use std::path::Path;
 
 /// One measured variable.
@@ -56,7 +56,7 @@ impl Experiment {
         let table = parse_keyed_table(text, file, &["percent", "time"])?;
         let err = |message: String| TableError::Format {
             file: file.to_string(),
-            line: header_line(text),
+            line: names_line(text),
             message,
         };
         let (lo, hi) = (table.time[0], table.time[table.time.len() - 1]);
@@ -125,13 +125,6 @@ impl Experiment {
     pub fn variable(&self, name: &str) -> Option<&ExperimentVariable> {
         self.variables.iter().find(|v| v.name == name)
     }
-}
-
-/// Line (1-based) of the column names: after `endheader` if there is one.
-fn header_line(text: &str) -> usize {
-    text.lines()
-        .position(|l| l.trim() == "endheader")
-        .map_or(1, |k| k + 2)
 }
 
 #[cfg(test)]

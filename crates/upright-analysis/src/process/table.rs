@@ -64,6 +64,14 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table, TableError> {
     parse_keyed_table(text, file, &["time"])
 }
 
+/// The line (1-based) of a table's column names: the one after `endheader` in a
+/// `.sto`/`.mot`, the first of a CSV.
+pub fn names_line(text: &str) -> usize {
+    text.lines()
+        .position(|l| l.trim() == "endheader")
+        .map_or(1, |k| k + 2)
+}
+
 /// Parses a table whose first column is named one of `keys` (e.g. `percent` for data over
 /// normalised time) and increases; it is returned as [`Table::time`].
 pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table, TableError> {
@@ -74,18 +82,12 @@ pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table,
     };
     let lines: Vec<&str> = text.lines().collect();
     let mut in_degrees = None;
-    let mut start = 0;
-    let csv;
-    if let Some(end) = lines.iter().position(|l| l.trim() == "endheader") {
-        for l in &lines[..end] {
-            if let Some(v) = l.trim().strip_prefix("inDegrees=") {
-                in_degrees = Some(v.trim() == "yes");
-            }
+    let start = names_line(text) - 1;
+    let csv = start == 0;
+    for l in &lines[..start.saturating_sub(1)] {
+        if let Some(v) = l.trim().strip_prefix("inDegrees=") {
+            in_degrees = Some(v.trim() == "yes");
         }
-        start = end + 1;
-        csv = false;
-    } else {
-        csv = true;
     }
     let split = |l: &str| -> Vec<String> {
         if csv {
