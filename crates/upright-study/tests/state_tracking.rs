@@ -70,8 +70,11 @@ fn the_tracking_term_is_its_definition_recomputed_from_the_solution() {
         reference: reference.clone(),
         weights: weights.clone(),
         default_weight: 1.0,
-        speeds: true,
+        speeds: Some(true),
+        in_degrees: None,
+        time_offset: 0.0,
         lowpass_hz: None,
+        allow_unused_columns: false,
     }));
     let p = prepare(&study, &[]).unwrap();
     let sol = p.solve(Some(tr), None).unwrap();
@@ -146,7 +149,7 @@ fn a_study_names_its_reference_relative_to_the_study_file() {
     .unwrap();
     let e = prepare(&study, &[]).unwrap_err();
     assert!(
-        e.contains("covers t = 0 to 1.2 s") && e.contains("0 to 1.5 s"),
+        e.contains("data/ik.mot covers t = 0 to 1.2 s") && e.contains("0 to 1.5 s"),
         "{e}"
     );
     std::fs::remove_dir_all(&dir).ok();

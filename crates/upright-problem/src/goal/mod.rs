@@ -49,6 +49,17 @@ pub struct GoalPoint<'a, S> {
     pub control_rates: Option<&'a [S]>,
 }
 
+/// The time a goal's data covers (see [`Goal::time_span`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Span {
+    /// First time (s).
+    pub from: f64,
+    /// Last time (s).
+    pub to: f64,
+    /// Where the data come from (a file), for messages.
+    pub source: String,
+}
+
 /// The muscle quantities a goal can read at one point.
 pub trait MuscleValues<S> {
     /// Every muscle's activation (model order).
@@ -95,7 +106,7 @@ pub trait Goal: Clone + std::fmt::Debug + PartialEq + Send + Sync {
     fn resolve_paths(&mut self, _resolve: &dyn Fn(&Path) -> PathBuf) {}
     /// The time span the bound goal covers (a reference table's), if it is limited: a
     /// motion outside it is refused. By default unlimited.
-    fn time_span(_bound: &Self::Bound) -> Option<(f64, f64)> {
+    fn time_span(_bound: &Self::Bound) -> Option<Span> {
         None
     }
     /// Resolves the goal against a formulation; the message names what is missing and
@@ -204,7 +215,7 @@ macro_rules! registry {
                 match self { $(Self::$variant(g, _) => AnyGoal::$variant(g.clone()),)* }
             }
             /// The time span the goal covers, if limited (see [`Goal::time_span`]).
-            pub fn time_span(&self) -> Option<(f64, f64)> {
+            pub fn time_span(&self) -> Option<Span> {
                 match self { $(Self::$variant(_, b) => <$module::$ty as Goal>::time_span(b),)* }
             }
             /// The integrand at one point (unweighted).

@@ -1,18 +1,29 @@
-//! `∫ Σ_i w_i (q_i(t) - r_i(t))² dt` (and, when asked, the same over the speeds): the
-//! coordinates held to a reference table, as Moco's `MocoStateTrackingGoal` does.
+//! `∫ Σ_i w_i (x_i(t) - r_i(t))² dt` over coordinates and speeds held to a reference
+//! table, as Moco's `MocoStateTrackingGoal` does.
 //!
-//! The reference is a `.sto`, `.mot` or CSV table (an `upright ik` result, a
-//! MocoTrajectory, a processed trial). A column names a coordinate either by its name
-//! (`hip_flexion_r`, as OpenSim's motion files do) or by its state path
-//! (`/jointset/hip_r/hip_flexion_r/value`, and `.../speed` for its speed). Angles of a
-//! table whose header says `inDegrees=yes` are converted to radians. Each column is
-//! interpolated by a natural cubic spline through its samples, after an optional
-//! zero-lag low-pass filter; a speed without a column of its own is the spline's
-//! derivative. Every coordinate of the model that the table holds is tracked with the
-//! default weight unless `weights` names it (weight 0 leaves it out); a weight naming a
-//! coordinate the model or the table does not have is an error.
+//! The reference is a `.sto`, `.mot` or CSV table with a `time` column (an `upright ik`
+//! result, a MocoTrajectory such as a prediction's `solution.sto`). A column names a
+//! coordinate's value either by the coordinate's name (`hip_flexion_r`, as OpenSim's
+//! motion files do) or by its state path (`/jointset/hip_r/hip_flexion_r/value`), and a
+//! speed by its state path (`.../speed`). Angles (and angular speeds) of a table whose
+//! header says `inDegrees=yes` are converted to radians; a CSV has no such header, so
+//! it must say its unit with `in_degrees`. Each column is interpolated by a natural cubic
+//! spline through its samples (Moco fits GCV splines instead; without `lowpass_hz` a
+//! noisy table's spline passes through the noise), after an optional zero-lag low-pass
+//! filter. The table's time `t_ref` stands for the motion's time `t_ref - time_offset`.
+//!
+//! Tracked: every coordinate of the model whose value the table holds, with the default
+//! weight unless `weights` names it; with `speeds` unset, also every speed column (as
+//! Moco tracks every state of its reference); with `speeds = true` every tracked
+//! coordinate's speed, from its speed column or else the value spline's derivative;
+//! with `speeds = false` none. A weight is keyed by the coordinate's name (its value
+//! and its speed) or by a state path (`.../<coordinate>/value`, `.../<coordinate>/speed`),
+//! which wins over the name; weight 0 leaves a signal out. A weight naming nothing the
+//! model and the table have is an error, and so is a column that is not tracked (other
+//! states, a misspelt name) unless `allow_unused_columns` is set (Moco's
+//! `allow_unused_references`).
 
-use super::{weight_and_scale, Goal, GoalContext, GoalPoint};
+use super::{weight_and_scale, Goal, GoalContext, GoalPoint, Span};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -34,20 +45,31 @@ pub struct StateTracking {
     pub scale: f64,
     /// The reference table (relative to the study file).
     pub reference: PathBuf,
-    /// Weights of single coordinates (default: `default_weight` for every coordinate
-    /// the table holds).
+    /// Weights of single signals, by coordinate name or state path (default:
+    /// `default_weight`).
     #[serde(default)]
     pub weights: BTreeMap<String, f64>,
-    /// The weight of a tracked coordinate that `weights` does not name (default 1).
+    /// The weight of a tracked signal that `weights` does not name (default 1).
     #[serde(default = "super::one")]
     pub default_weight: f64,
-    /// Also track the speeds, with the same weights (default false).
+    /// Speeds: unset, the table's speed columns; `true`, every tracked coordinate's
+    /// speed; `false`, none.
     #[serde(default)]
-    pub speeds: bool,
+    pub speeds: Option<bool>,
+    /// Whether the table's angles are in degrees: needed for a CSV, which has no
+    /// `inDegrees` header; for a `.sto`/`.mot` it must agree with the header.
+    #[serde(default)]
+    pub in_degrees: Option<bool>,
+    /// The table's time of the motion's start (s, default 0).
+    #[serde(default)]
+    pub time_offset: f64,
     /// Low-pass the reference on load: cut-off (Hz) of a zero-lag fourth-order
     /// Butterworth filter (default: no filter; needs evenly spaced samples).
     #[serde(default)]
     pub lowpass_hz: Option<f64>,
+    /// Accept columns that are not tracked (default false: they are an error).
+    #[serde(default)]
+    pub allow_unused_columns: bool,
 }
 
 /// What a tracked signal compares.
@@ -90,8 +112,10 @@ impl Tracked {
 pub struct References {
     /// Every tracked value and speed.
     pub tracked: Vec<Tracked>,
-    /// The first and last time of the reference.
+    /// The first and last time of the reference, in the motion's time.
     pub span: (f64, f64),
+    /// The reference file, for messages.
+    pub file: String,
 }
 
 /// Value (`derivative` false) or first derivative of a spline segment at `t`.
@@ -110,7 +134,8 @@ fn segment_at<S: Scalar>(s: &Segment, t: S, derivative: bool) -> S {
     }
 }
 
-/// Whether column `label` holds coordinate `name`'s value (`speed` false) or speed.
+/// Whether column (or weight key) `label` names coordinate `name`'s value (`speed`
+/// false) or speed; a bare name names the value.
 fn names(label: &str, name: &str, speed: bool) -> bool {
     let parts: Vec<&str> = label.trim().split('/').collect();
     match parts.as_slice() {
@@ -122,7 +147,8 @@ fn names(label: &str, name: &str, speed: bool) -> bool {
     }
 }
 
-/// The time column, made evenly spaced-checked, and the filter applied to `y`.
+/// `y` filtered by the low-pass at `fc` Hz, once the table's samples are checked to be
+/// evenly spaced.
 fn filtered(table: &Table, y: &[f64], fc: f64, file: &str) -> Result<Vec<f64>, String> {
     let t = &table.time;
     let n = t.len();
@@ -147,49 +173,73 @@ fn filtered(table: &Table, y: &[f64], fc: f64, file: &str) -> Result<Vec<f64>, S
 }
 
 impl StateTracking {
+    /// The weight of coordinate `name`'s value or speed: a state-path key, else the
+    /// name's, else the default.
+    fn weight_of(&self, name: &str, speed: bool) -> f64 {
+        let path = self
+            .weights
+            .iter()
+            .find(|(k, _)| k.contains('/') && names(k, name, speed));
+        match path {
+            Some((_, &w)) => w,
+            None => self
+                .weights
+                .get(name)
+                .copied()
+                .unwrap_or(self.default_weight),
+        }
+    }
+
+    /// Whether the table's angles are in degrees, from its header and `in_degrees`.
+    fn degrees(&self, table: &Table, file: &str, angles: bool) -> Result<bool, String> {
+        match (table.in_degrees, self.in_degrees) {
+            (Some(h), Some(k)) if h != k => Err(format!(
+                "{file}: the header says inDegrees={} but `in_degrees` = {k}: accepted the header's value or no `in_degrees`",
+                if h { "yes" } else { "no" }
+            )),
+            (Some(h), _) | (None, Some(h)) => Ok(h),
+            (None, None) if angles => Err(format!(
+                "{file}: the table says nothing about its angles' unit (a CSV, or no `inDegrees` header line): set `in_degrees = true` (degrees) or `false` (radians)"
+            )),
+            (None, None) => Ok(false),
+        }
+    }
+
     /// The reference read and splined for `model`.
     fn references(&self, model: &Model) -> Result<References, String> {
         let file = self.reference.display().to_string();
         let table = read_table(&self.reference).map_err(|e| e.to_string())?;
-        if table.time.len() < 2 {
-            return Err(format!(
-                "{file}: a reference needs at least 2 rows, it has {}",
-                table.time.len()
-            ));
-        }
         let dofs = model.dof_names();
-        for name in self.weights.keys() {
-            if model.dof_index(name).is_none() {
+        for key in self.weights.keys() {
+            let known = dofs.iter().any(|n| {
+                key == n || (key.contains('/') && (names(key, n, false) || names(key, n, true)))
+            });
+            if !known {
                 return Err(format!(
-                    "`weights.{name}`: model `{}` has no free coordinate `{name}`; it has: {}",
+                    "`weights.\"{key}\"`: model `{}` has no free coordinate of that name or state path (`/jointset/<joint>/<coordinate>/value` or `/speed`); its coordinates: {}",
                     model.name,
                     dofs.join(", ")
                 ));
             }
         }
-        let degrees = table.in_degrees == Some(true);
+        let rotational = |name: &str| {
+            model
+                .coordinate_index(name)
+                .is_some_and(|c| model.coordinates[c].motion == MotionType::Rotational)
+        };
+        let angles = dofs.iter().any(|n| {
+            rotational(n)
+                && table
+                    .names
+                    .iter()
+                    .any(|l| names(l, n, false) || names(l, n, true))
+        });
+        let degrees = self.degrees(&table, &file, angles)?;
+        let time: Vec<f64> = table.time.iter().map(|t| t - self.time_offset).collect();
+        let mut used = vec![false; table.names.len()];
         let mut tracked = Vec::new();
         for (dof, name) in dofs.iter().enumerate() {
-            let weight = self
-                .weights
-                .get(*name)
-                .copied()
-                .unwrap_or(self.default_weight);
-            let value = table.names.iter().position(|l| names(l, name, false));
-            let Some(value) = value else {
-                if self.weights.get(*name).is_some_and(|&w| w > 0.0) {
-                    return Err(format!(
-                        "{file}: `weights.{name}` = {weight} but the table has no column for `{name}` (a column `{name}` or `.../{name}/value`); its columns: {}",
-                        table.names.join(", ")
-                    ));
-                }
-                continue;
-            };
-            if weight == 0.0 {
-                continue;
-            }
-            let c = model.coordinate_index(name).expect("a dof is a coordinate");
-            let factor = match degrees && model.coordinates[c].motion == MotionType::Rotational {
+            let factor = match degrees && rotational(name) {
                 true => std::f64::consts::PI / 180.0,
                 false => 1.0,
             };
@@ -199,29 +249,70 @@ impl StateTracking {
                     Some(fc) => filtered(&table, &y, fc, &file)?,
                     None => y,
                 };
-                CubicSpline::new(&table.time, &y)
-                    .ok_or_else(|| format!("{file}: times must increase"))
+                CubicSpline::new(&time, &y).ok_or_else(|| format!("{file}: times must increase"))
             };
-            let reference = spline(value)?;
-            if self.speeds {
-                let (signal, reference) =
-                    match table.names.iter().position(|l| names(l, name, true)) {
-                        Some(column) => (Signal::Speed, spline(column)?),
-                        None => (Signal::SpeedFromValue, reference.clone()),
-                    };
+            let value = table.names.iter().position(|l| names(l, name, false));
+            let speed = table.names.iter().position(|l| names(l, name, true));
+            for (column, is_speed) in [(value, false), (speed, true)] {
+                let w = self.weight_of(name, is_speed);
+                let named = self.weights.keys().any(|k| {
+                    (k == name && !is_speed) || (k.contains('/') && names(k, name, is_speed))
+                });
+                if column.is_none() && named && w > 0.0 && !(is_speed && self.speeds == Some(true))
+                {
+                    return Err(format!(
+                        "{file}: a weight {w} is set for `{name}`'s {} but the table has no column for it (`{name}`, `.../{name}/value` or `.../{name}/speed`); its columns: {}",
+                        if is_speed { "speed" } else { "value" },
+                        table.names.join(", ")
+                    ));
+                }
+                if let Some(c) = column {
+                    // Tracked, or left out on purpose (weight 0, `speeds = false`).
+                    used[c] = true;
+                }
+            }
+            let Some(value_column) = value else {
+                continue;
+            };
+            let value_weight = self.weight_of(name, false);
+            if value_weight > 0.0 {
+                tracked.push(Tracked {
+                    dof,
+                    signal: Signal::Value,
+                    weight: value_weight,
+                    reference: spline(value_column)?,
+                });
+            }
+            let speed_weight = self.weight_of(name, true);
+            let signal = match (self.speeds, speed) {
+                (Some(false), _) => None,
+                (_, Some(column)) => Some((Signal::Speed, spline(column)?)),
+                (Some(true), None) => Some((Signal::SpeedFromValue, spline(value_column)?)),
+                (None, None) => None,
+            };
+            if let Some((signal, reference)) = signal.filter(|_| speed_weight > 0.0) {
                 tracked.push(Tracked {
                     dof,
                     signal,
-                    weight,
+                    weight: speed_weight,
                     reference,
                 });
             }
-            tracked.push(Tracked {
-                dof,
-                signal: Signal::Value,
-                weight,
-                reference,
-            });
+        }
+        let unused: Vec<&str> = table
+            .names
+            .iter()
+            .zip(&used)
+            .filter(|(_, u)| !**u)
+            .map(|(n, _)| n.as_str())
+            .collect();
+        if !unused.is_empty() && !self.allow_unused_columns {
+            return Err(format!(
+                "{file}: columns that name no tracked coordinate or speed of model `{}`: {}; accepted: its coordinates ({}) by name or state path, or `allow_unused_columns = true`",
+                model.name,
+                unused.join(", "),
+                dofs.join(", ")
+            ));
         }
         if tracked.is_empty() {
             return Err(format!(
@@ -231,9 +322,12 @@ impl StateTracking {
                 dofs.join(", ")
             ));
         }
-        tracked.sort_by_key(|s| (s.dof, s.signal));
-        let span = (table.time[0], table.time[table.time.len() - 1]);
-        Ok(References { tracked, span })
+        let span = (time[0], time[time.len() - 1]);
+        Ok(References {
+            tracked,
+            span,
+            file,
+        })
     }
 }
 
@@ -253,6 +347,12 @@ impl Goal for StateTracking {
         if let Some((key, w)) = bad {
             return Err(format!("`{key}` = {w}: accepted a finite number >= 0"));
         }
+        if !self.time_offset.is_finite() {
+            return Err(format!(
+                "`time_offset` = {}: accepted a finite number of seconds",
+                self.time_offset
+            ));
+        }
         if let Some(fc) = self.lowpass_hz {
             if !(fc.is_finite() && fc > 0.0) {
                 return Err(format!("`lowpass_hz` = {fc}: accepted a number above 0"));
@@ -265,8 +365,12 @@ impl Goal for StateTracking {
         self.reference = resolve(&self.reference);
     }
 
-    fn time_span(bound: &References) -> Option<(f64, f64)> {
-        Some(bound.span)
+    fn time_span(bound: &References) -> Option<Span> {
+        Some(Span {
+            from: bound.span.0,
+            to: bound.span.1,
+            source: bound.file.clone(),
+        })
     }
 
     fn bind(&self, context: &GoalContext<'_>) -> Result<References, String> {

@@ -172,6 +172,25 @@ fn prepare_with(
     }
     .map_err(|e| format!("{file}: {e}"))?;
     debug_assert_eq!(formulation.kind(), checked.kind);
+    let (dmin, dmax, dguess) = task_spec
+        .duration
+        .range()
+        .map_err(|e| format!("{file}: {e}"))?;
+    for g in formulation.goals() {
+        let Some(span) = g.time_span() else {
+            continue;
+        };
+        let slack = 1e-9 * dmax.max(1.0);
+        if span.from > slack || span.to < dmax - slack {
+            return Err(format!(
+                "{file}: goal `{}`: its reference {} covers t = {} to {} s of the motion, which runs from 0 to {dmax} s: accepted a reference covering the whole motion (`time_offset` shifts a reference whose motion starts later)",
+                g.name(),
+                span.source,
+                span.from,
+                span.to
+            ));
+        }
+    }
     let free_at_end = task_spec
         .free_at_end
         .iter()
@@ -196,10 +215,6 @@ fn prepare_with(
     let statics = formulation
         .statics(&q_start, &q_end, requests.static_tendon_forces, &settings)
         .map_err(|e| format!("{file}: {e}"))?;
-    let (dmin, dmax, dguess) = task_spec
-        .duration
-        .range()
-        .map_err(|e| format!("{file}: {e}"))?;
     let task = Task {
         duration: (dmin, dmax),
         q_start,
@@ -210,16 +225,6 @@ fn prepare_with(
         statics,
         guess_activation: task_spec.guess_activation,
     };
-    for g in formulation.goals() {
-        if let Some((from, to)) = g.time_span() {
-            if from > 0.0 || to < dmax {
-                return Err(format!(
-                    "{file}: goal `{}`: its reference covers t = {from} to {to} s, the motion runs from 0 to {dmax} s: accepted a reference covering the whole motion",
-                    g.name()
-                ));
-            }
-        }
-    }
     let spec = formulation.spec(&task);
     let ts = formulation.transcription_settings(mesh.scheme, mesh.intervals);
     let ocp = Ocp::new(spec, formulation).map_err(|e| format!("{file}: {e}"))?;

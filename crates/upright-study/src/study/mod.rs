@@ -135,14 +135,11 @@ impl Study {
         let mut s = Self::parse(&text, &file)?;
         s.source = path.to_path_buf();
         // Files the goals name are relative to the study file, as the model is.
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let resolve = |p: &Path| match p.is_relative() {
-            true => dir.join(p),
-            false => p.to_path_buf(),
-        };
-        for g in &mut s.goals {
-            g.resolve_paths(&resolve);
+        let mut goals = std::mem::take(&mut s.goals);
+        for g in &mut goals {
+            g.resolve_paths(&|p| s.resolve(p));
         }
+        s.goals = goals;
         Ok(s)
     }
 
