@@ -12,8 +12,10 @@
 //! line in the `registry!` list at the end of this file.
 
 pub mod com_base_of_support;
+pub mod contact_tracking;
 pub mod control_effort;
 pub mod passive_moments;
+pub mod reference_spline;
 pub mod squared_accelerations;
 pub mod squared_activations;
 pub mod squared_tendon_force_derivatives;
@@ -306,6 +308,7 @@ registry! {
     TorqueRate(torque_rate::TorqueRate),
     PassiveMoments(passive_moments::PassiveMoments),
     StateTracking(state_tracking::StateTracking),
+    ContactTracking(contact_tracking::ContactTracking),
 }
 
 #[cfg(test)]

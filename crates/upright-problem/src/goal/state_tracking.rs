@@ -23,12 +23,13 @@
 //! states, a misspelt name) unless `allow_unused_columns` is set (Moco's
 //! `allow_unused_references`).
 
+use super::reference_spline::spline_at;
 use super::{weight_and_scale, Goal, GoalContext, GoalPoint, Span};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use upright_analysis::process::butterworth::filtfilt;
-use upright_analysis::process::spline::{CubicSpline, Segment};
+use upright_analysis::process::spline::CubicSpline;
 use upright_analysis::process::{read_table, Table};
 use upright_model::coordinate::MotionType;
 use upright_model::Model;
@@ -116,22 +117,6 @@ pub struct References {
     pub span: (f64, f64),
     /// The reference file, for messages.
     pub file: String,
-}
-
-/// Value (`derivative` false) or first derivative of a spline segment at `t`.
-fn segment_at<S: Scalar>(s: &Segment, t: S, derivative: bool) -> S {
-    let h = s.t1 - s.t0;
-    let a = (S::cst(s.t1) - t) * (1.0 / h);
-    let b = (t - S::cst(s.t0)) * (1.0 / h);
-    match derivative {
-        false => {
-            a * s.y0 + b * s.y1 + ((a * a * a - a) * s.m0 + (b * b * b - b) * s.m1) * (h * h / 6.0)
-        }
-        true => {
-            S::cst((s.y1 - s.y0) / h) - (a * a * 3.0 - 1.0) * (h * s.m0 / 6.0)
-                + (b * b * 3.0 - 1.0) * (h * s.m1 / 6.0)
-        }
-    }
 }
 
 /// Whether column (or weight key) `label` names coordinate `name`'s value (`speed`
@@ -378,15 +363,12 @@ impl Goal for StateTracking {
     }
 
     fn integrand<S: Scalar>(&self, bound: &References, point: &GoalPoint<'_, S>) -> S {
-        let t = point.time.value();
         bound.tracked.iter().fold(S::cst(0.0), |sum, s| {
-            let segment = s.reference.segment(t);
+            let r = &s.reference;
             let e = match s.signal {
-                Signal::Value => point.q[s.dof] - segment_at(&segment, point.time, false),
-                Signal::Speed => point.speeds[s.dof] - segment_at(&segment, point.time, false),
-                Signal::SpeedFromValue => {
-                    point.speeds[s.dof] - segment_at(&segment, point.time, true)
-                }
+                Signal::Value => point.q[s.dof] - spline_at(r, point.time, false),
+                Signal::Speed => point.speeds[s.dof] - spline_at(r, point.time, false),
+                Signal::SpeedFromValue => point.speeds[s.dof] - spline_at(r, point.time, true),
             };
             sum + e * e * s.weight
         })
