@@ -36,14 +36,19 @@ impl OcpFunctions for ImplicitCartPole {
     }
 }
 
-#[test]
-fn implicit_dynamics_give_the_explicit_answer() {
-    let mut spec: OcpSpec = cart_pole::spec(20.0);
-    spec = spec
+/// The cart-pole's problem with the accelerations as controls and the residuals as path
+/// constraints, for [`ImplicitCartPole`].
+fn implicit_spec() -> OcpSpec {
+    cart_pole::spec(20.0)
         .derivative_control("x_acceleration", Bounds::symmetric(1e3))
         .derivative_control("theta_acceleration", Bounds::symmetric(1e3))
         .path_constraint("cart_residual", Bounds::fixed(0.0))
-        .path_constraint("pole_residual", Bounds::fixed(0.0));
+        .path_constraint("pole_residual", Bounds::fixed(0.0))
+}
+
+#[test]
+fn implicit_dynamics_give_the_explicit_answer() {
+    let spec = implicit_spec();
     let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 50);
     ts.midpoint_controls = MidpointControls::Free;
     ts.path_constraints_at_midpoints = true;
@@ -277,11 +282,7 @@ fn a_copy_with_other_weights_solves_as_a_fresh_build() {
     assert!(built.with_weights(&[0.1, 0.1], &[]).is_err());
 
     // The implicit cart-pole with probed local patterns, effort weight 1 -> 3.
-    let spec = cart_pole::spec(20.0)
-        .derivative_control("x_acceleration", Bounds::symmetric(1e3))
-        .derivative_control("theta_acceleration", Bounds::symmetric(1e3))
-        .path_constraint("cart_residual", Bounds::fixed(0.0))
-        .path_constraint("pole_residual", Bounds::fixed(0.0));
+    let spec = implicit_spec();
     let mut ts = TranscriptionSettings::new(Scheme::HermiteSimpson, 30);
     ts.midpoint_controls = MidpointControls::Free;
     ts.sparse_local_patterns = true;
