@@ -1,7 +1,9 @@
 //! The `contact-tracking` goal in a prediction: its term is its definition (Moco's
 //! MocoContactTrackingGoal: the squared projected error between each group's summed
 //! sphere forces and its measured force, over the model's weight), recomputed from the
-//! solution with the measured forces read again from an ExternalLoads set-up.
+//! solution with the measured forces read again from an ExternalLoads set-up. The forces
+//! of the definition come from the same contact function the goal calls: this checks
+//! the goal's sums, projection, normalisation and quadrature, not the contact law.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -109,10 +111,12 @@ fn the_contact_tracking_term_is_its_definition_recomputed_from_the_solution() {
             ContactGroup {
                 spheres: INTACT.iter().map(|s| s.to_string()).collect(),
                 force: "intact".into(),
+                alternative_bodies: vec![],
             },
             ContactGroup {
                 spheres: PROSTHETIC.iter().map(|s| s.to_string()).collect(),
                 force: "prosthetic".into(),
+                alternative_bodies: vec![],
             },
         ],
         projection: Projection::Plane,

@@ -44,6 +44,10 @@ pub struct ContactGroup {
     pub spheres: Vec<String>,
     /// The `ExternalForce` of the set-up they are held to, by name.
     pub force: String,
+    /// Other bodies whose spheres count as on the force's `applied_to_body` (a toes body
+    /// beside the calcaneus; Moco's `alternative_frame_paths`).
+    #[serde(default)]
+    pub alternative_bodies: Vec<String>,
 }
 
 /// The study file's `contact-tracking` goal.
@@ -74,8 +78,10 @@ pub struct ContactTracking {
 /// One bound group.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundGroup {
-    /// Indices into the model's contact pairs.
-    pub pairs: Vec<usize>,
+    /// Indices into the model's contact pairs, each with the sign of its force: +1 for
+    /// the force on the sphere (the sphere's body bears the measured force), -1 for the
+    /// force on the half-space.
+    pub pairs: Vec<(usize, f64)>,
     /// The measured force's x, y, z splines, in the frame below.
     pub force: [CubicSpline; 3],
     /// The body the force is expressed in (`None`: ground).
@@ -110,8 +116,61 @@ impl Measured {
             }
             Projection::Plane => {
                 let a = along();
-                e.norm_sqr() - a * a
+                (e - Vec3::new(a * n[0], a * n[1], a * n[2])).norm_sqr()
             }
+        }
+    }
+}
+
+/// A body named as OpenSim set-ups name frames (`calcn_r`, `/bodyset/calcn_r`,
+/// `ground`, `/ground`): its index, `None` for ground; `Err` when the model has none.
+fn frame(model: &upright_model::Model, name: &str) -> Result<Option<usize>, ()> {
+    let bare = name
+        .trim()
+        .trim_start_matches("./")
+        .trim_start_matches('/')
+        .trim_start_matches("bodyset/");
+    match bare {
+        "ground" => Ok(None),
+        b => model.body_index(b).map(Some).ok_or(()),
+    }
+}
+
+/// The contact pair a group names (by pair or sphere name, `/forceset/` paths too); an
+/// error when none or more than one pair matches.
+fn pair(model: &upright_model::Model, name: &str) -> Result<usize, String> {
+    let bare = name.trim().trim_start_matches("/forceset/");
+    let matching: Vec<usize> = (0..model.contacts.len())
+        .filter(|&c| {
+            let p = &model.contacts[c];
+            p.name == bare || model.spheres[p.sphere].name == bare
+        })
+        .collect();
+    match matching.as_slice() {
+        [one] => Ok(*one),
+        [] => {
+            let known: Vec<String> = model
+                .contacts
+                .iter()
+                .map(|p| format!("{} ({})", p.name, model.spheres[p.sphere].name))
+                .collect();
+            Err(format!(
+                "model `{}` has no contact pair or sphere `{name}`; its pairs (spheres): {}",
+                model.name,
+                known.join(", ")
+            ))
+        }
+        many => {
+            let names: Vec<&str> = many
+                .iter()
+                .map(|&c| model.contacts[c].name.as_str())
+                .collect();
+            Err(format!(
+                "`{name}` names {} contact pairs of model `{}` ({}): name the pair",
+                many.len(),
+                model.name,
+                names.join(", ")
+            ))
         }
     }
 }
@@ -185,7 +244,6 @@ impl Goal for ContactTracking {
         let file = data.display().to_string();
         let table = read_table(&data).map_err(|e| e.to_string())?;
         let time: Vec<f64> = table.time.iter().map(|t| t - self.time_offset).collect();
-        let spheres: Vec<&str> = model.spheres.iter().map(|s| s.name.as_str()).collect();
         let mut groups = Vec::new();
         for (i, g) in self.groups.iter().enumerate() {
             let Some(f) = loads.forces.iter().find(|f| f.name == g.force) else {
@@ -196,28 +254,62 @@ impl Goal for ContactTracking {
                     names.join(", ")
                 ));
             };
-            let mut pairs = Vec::new();
-            for name in &g.spheres {
-                let Some(c) = model.contact_index(name) else {
-                    return Err(format!(
-                        "`groups[{i}].spheres`: model `{}` has no contact sphere `{name}`; it has: {}",
-                        model.name,
-                        spheres.join(", ")
-                    ));
-                };
-                pairs.push(c);
+            let applied = frame(model, &f.applied_to_body).map_err(|()| {
+                format!(
+                    "{setup}: force '{}': applied_to_body '{}' is no body of model `{}`",
+                    f.name, f.applied_to_body, model.name
+                )
+            })?;
+            let mut alternatives = Vec::new();
+            for b in &g.alternative_bodies {
+                alternatives.push(frame(model, b).map_err(|()| {
+                    format!(
+                        "`groups[{i}].alternative_bodies`: model `{}` has no body `{b}`",
+                        model.name
+                    )
+                })?);
             }
-            let expressed_in = match f.force_expressed_in_body.as_str() {
-                "ground" | "/ground" => None,
-                body => Some(model.body_index(body.trim_start_matches("/bodyset/")).ok_or_else(
-                    || {
-                        format!(
-                            "{setup}: force '{}': force_expressed_in_body '{body}' is no body of model `{}`",
-                            f.name, model.name
-                        )
-                    },
-                )?),
-            };
+            let body_name = |b: usize| model.bodies[b].name.clone();
+            let mut pairs: Vec<(usize, f64)> = Vec::new();
+            for name in &g.spheres {
+                let c = pair(model, name).map_err(|e| format!("`groups[{i}].spheres`: {e}"))?;
+                if pairs.iter().any(|&(p, _)| p == c) {
+                    return Err(format!(
+                        "`groups[{i}].spheres`: `{name}` names contact pair `{}` a second time",
+                        model.contacts[c].name
+                    ));
+                }
+                let p = &model.contacts[c];
+                let (sphere_body, plane_body) = (
+                    model.spheres[p.sphere].body,
+                    model.half_spaces[p.half_space].body,
+                );
+                let on = |b: usize| {
+                    let b = (b != 0).then_some(b);
+                    b == applied || alternatives.contains(&b)
+                };
+                let sign = match (on(sphere_body), on(plane_body)) {
+                    (true, _) => 1.0,
+                    (false, true) => -1.0,
+                    (false, false) => {
+                        return Err(format!(
+                            "`groups[{i}].spheres`: contact pair `{}` acts between bodies `{}` and `{}`, neither of which is force '{}''s applied_to_body '{}' in {setup}: accepted spheres on that body, or `alternative_bodies` naming the other one",
+                            p.name,
+                            body_name(sphere_body),
+                            body_name(plane_body),
+                            f.name,
+                            f.applied_to_body
+                        ))
+                    }
+                };
+                pairs.push((c, sign));
+            }
+            let expressed_in = frame(model, &f.force_expressed_in_body).map_err(|()| {
+                format!(
+                    "{setup}: force '{}': force_expressed_in_body '{}' is no body of model `{}`",
+                    f.name, f.force_expressed_in_body, model.name
+                )
+            })?;
             let mut force = Vec::with_capacity(3);
             for axis in ["x", "y", "z"] {
                 let col = format!("{}{axis}", f.force_identifier);
@@ -227,10 +319,12 @@ impl Goal for ContactTracking {
                         f.name, f.force_identifier
                     )
                 })?;
-                force.push(
-                    CubicSpline::new(&time, y)
-                        .ok_or_else(|| format!("{file}: times must increase"))?,
-                );
+                force.push(CubicSpline::new(&time, y).ok_or_else(|| {
+                    format!(
+                        "{file}: times must increase (after `time_offset` = {})",
+                        self.time_offset
+                    )
+                })?);
             }
             groups.push(BoundGroup {
                 pairs,
@@ -258,14 +352,16 @@ impl Goal for ContactTracking {
     }
 
     fn integrand<S: Scalar>(&self, bound: &Measured, point: &GoalPoint<'_, S>) -> S {
-        let kin = kinematics(point.model, point.q, point.speeds, point.accelerations);
+        // Contact depends on positions and velocities only.
+        let zeros = vec![S::cst(0.0); point.q.len()];
+        let kin = kinematics(point.model, point.q, point.speeds, &zeros);
         let contact = contact_forces(point.model, &kin);
         let t = point.time;
         let mut sum = S::cst(0.0);
         for g in &bound.groups {
             let mut model_force = Vec3::zero();
-            for &c in &g.pairs {
-                model_force += contact.pairs[c].total();
+            for &(c, sign) in &g.pairs {
+                model_force += contact.pairs[c].total().scale_f(sign);
             }
             let local = Vec3::new(
                 spline_at(&g.force[0], t, false),

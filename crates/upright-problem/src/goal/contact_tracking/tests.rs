@@ -16,6 +16,11 @@ fn context(m: &Model) -> GoalContext<'_> {
 
 /// An ExternalLoads set-up and its data in a temporary folder named `name`; the set-up.
 fn setup(name: &str, datafile: Option<&str>, data: &str) -> PathBuf {
+    setup_in(name, datafile, data, "ground")
+}
+
+/// The same with the force expressed in `frame`.
+fn setup_in(name: &str, datafile: Option<&str>, data: &str, frame: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(
         "upright-contact-unit-{}-{name}",
         std::process::id()
@@ -26,7 +31,7 @@ fn setup(name: &str, datafile: Option<&str>, data: &str) -> PathBuf {
     let xml = format!(
         "<?xml version=\"1.0\"?><OpenSimDocument Version=\"40000\"><ExternalLoads name=\"grf\"><objects>\
          <ExternalForce name=\"right\"><applied_to_body>calcn_r</applied_to_body>\
-         <force_expressed_in_body>ground</force_expressed_in_body>\
+         <force_expressed_in_body>{frame}</force_expressed_in_body>\
          <point_expressed_in_body>ground</point_expressed_in_body>\
          <force_identifier>r_v</force_identifier></ExternalForce>\
          </objects>{datafile}</ExternalLoads></OpenSimDocument>"
@@ -46,6 +51,7 @@ fn goal(external_loads: PathBuf) -> ContactTracking {
         groups: vec![ContactGroup {
             spheres: vec!["IF1".into(), "IF5".into()],
             force: "right".into(),
+            alternative_bodies: vec![],
         }],
         projection: Projection::None,
         projection_vector: None,
@@ -93,6 +99,7 @@ fn the_integrand_is_the_squared_error_of_the_summed_spheres_over_the_weight() {
         .iter()
         .map(|s| c.pairs[m.contact_index(s).unwrap()].total().y)
         .sum();
+    assert!(fy > 50.0, "the spheres bear weight in this pose: {fy} N");
     let want = (fy - 310.0).powi(2) / (m.total_mass() * 9.80665);
     let got = g.integrand(&b, &point);
     assert!(
@@ -118,9 +125,26 @@ fn bad_input_names_the_file_the_key_and_what_is_accepted() {
     g.groups[0].spheres.push("XX9".into());
     let e = g.bind(&context(&m)).unwrap_err();
     assert!(
-        e.contains("no contact sphere `XX9`") && e.contains("IF1"),
+        e.contains("no contact pair or sphere `XX9`") && e.contains("contact_IF1 (IF1)"),
         "{e}"
     );
+
+    // A pair named twice, by sphere and by force path.
+    let mut g = goal(f.clone());
+    g.groups[0].spheres.push("/forceset/contact_IF1".into());
+    let e = g.bind(&context(&m)).unwrap_err();
+    assert!(e.contains("`contact_IF1` a second time"), "{e}");
+
+    // Spheres on a body the force is not applied to.
+    let mut g = goal(f.clone());
+    g.groups[0].spheres = vec!["PF1".into()];
+    let e = g.bind(&context(&m)).unwrap_err();
+    assert!(
+        e.contains("prosthetic_foot_l") && e.contains("applied_to_body 'calcn_r'"),
+        "{e}"
+    );
+    g.groups[0].alternative_bodies = vec!["/bodyset/prosthetic_foot_l".into()];
+    assert!(g.bind(&context(&m)).is_ok());
 
     let no_data = setup("nodata", None, DATA);
     let e = goal(no_data.clone()).bind(&context(&m)).unwrap_err();
@@ -143,4 +167,42 @@ fn bad_input_names_the_file_the_key_and_what_is_accepted() {
     for p in [f, no_data, short] {
         std::fs::remove_dir_all(p.parent().unwrap()).ok();
     }
+}
+
+#[test]
+fn a_force_expressed_in_a_body_is_rotated_into_ground() {
+    let m = model();
+    let f = setup_in("frame", Some("grf.mot"), DATA, "/bodyset/pelvis");
+    let g = goal(f.clone());
+    let b = g.bind(&context(&m)).unwrap();
+    assert_eq!(b.groups[0].expressed_in, m.body_index("pelvis"));
+    // The pelvis tilted 90 degrees: its x axis points up, its y axis backwards.
+    let mut q = m.default_q();
+    q[m.dof_index("pelvis_tilt").unwrap()] = std::f64::consts::FRAC_PI_2;
+    q[m.dof_index("pelvis_ty").unwrap()] = 5.0;
+    let zeros = vec![0.0; q.len()];
+    let point = GoalPoint {
+        model: &m,
+        time: 0.0,
+        q: &q,
+        speeds: &zeros,
+        accelerations: &zeros,
+        effort_controls: &[],
+        muscles: None,
+        control_rates: None,
+    };
+    // Off the floor, the spheres bear nothing: the error is the measured force, (1, 300, 0)
+    // in the pelvis, (-300, 1, 0) in ground.
+    let got = g.integrand(&b, &point) * m.total_mass() * 9.80665;
+    assert!((got - (300.0f64.powi(2) + 1.0)).abs() < 1e-6, "{got}");
+    let mut g = goal(f.clone());
+    g.projection = Projection::Vector;
+    g.projection_vector = Some([1.0, 0.0, 0.0]);
+    let b = g.bind(&context(&m)).unwrap();
+    let got = g.integrand(&b, &point) * m.total_mass() * 9.80665;
+    assert!(
+        (got - 300.0f64.powi(2)).abs() < 1e-6,
+        "ground x is the pelvis's -y: {got}"
+    );
+    std::fs::remove_dir_all(f.parent().unwrap()).ok();
 }
