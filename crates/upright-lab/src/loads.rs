@@ -42,6 +42,8 @@ pub struct ExternalLoads {
     pub file: PathBuf,
     /// Its enabled forces.
     pub forces: Vec<ExternalForce>,
+    /// The names of its disabled forces (`appliesForce` false, `isDisabled` true).
+    pub disabled: Vec<String>,
     /// The data file (`datafile`), resolved against the set-up's folder.
     pub datafile: Option<PathBuf>,
 }
@@ -50,6 +52,17 @@ fn text<'a>(n: Node<'a, '_>, tag: &str) -> Option<&'a str> {
     n.children()
         .find(|c| c.is_element() && c.tag_name().name() == tag)
         .map(|c| c.text().unwrap_or("").trim())
+}
+
+/// The body a set-up names as a frame (`calcn_r`, `/bodyset/calcn_r`, `./calcn_r`,
+/// `ground`, `/ground`): its index in `model.bodies` (ground is 0).
+pub fn frame_index(model: &Model, name: &str) -> Option<usize> {
+    let bare = name
+        .trim()
+        .trim_start_matches("./")
+        .trim_start_matches('/')
+        .trim_start_matches("bodyset/");
+    model.body_index(bare)
 }
 
 /// Reads an `ExternalLoads` set-up.
@@ -74,6 +87,7 @@ pub fn read_external_loads(path: &Path) -> Result<ExternalLoads> {
         .find(|n| n.is_element() && n.tag_name().name() == "ExternalLoads")
         .ok_or_else(|| err(doc.root_element(), "no <ExternalLoads> in this file".into()))?;
     let mut forces = Vec::new();
+    let mut disabled_names = Vec::new();
     let objects = loads
         .children()
         .find(|c| c.is_element() && c.tag_name().name() == "objects");
@@ -103,6 +117,7 @@ pub fn read_external_loads(path: &Path) -> Result<ExternalLoads> {
             }
         };
         if disabled {
+            disabled_names.push(name);
             continue;
         }
         let need = |tag: &str| -> Result<String> {
@@ -133,6 +148,7 @@ pub fn read_external_loads(path: &Path) -> Result<ExternalLoads> {
     Ok(ExternalLoads {
         file: path.to_path_buf(),
         forces,
+        disabled: disabled_names,
         datafile: text(loads, "datafile")
             .filter(|s| !s.is_empty() && *s != "Unassigned")
             .map(|s| dir.join(s)),
@@ -171,7 +187,7 @@ impl AppliedLoads {
     ) -> Result<Self> {
         let setup = loads.file.display().to_string();
         let body = |f: &ExternalForce, name: &str, what: &str| -> Result<usize> {
-            model.body_index(name).ok_or_else(|| IkError::Setup {
+            frame_index(model, name).ok_or_else(|| IkError::Setup {
                 file: setup.clone(),
                 line: f.line,
                 message: format!(

@@ -18,7 +18,7 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use upright_analysis::process::read_table;
 use upright_analysis::process::spline::CubicSpline;
-use upright_lab::loads::read_external_loads;
+use upright_lab::loads::{frame_index, read_external_loads};
 use upright_model::dynamics::{contact_forces, kinematics};
 use upright_model::math::Vec3;
 use upright_scalar::Scalar;
@@ -122,17 +122,13 @@ impl Measured {
     }
 }
 
-/// A body named as OpenSim set-ups name frames (`calcn_r`, `/bodyset/calcn_r`,
-/// `ground`, `/ground`): its index, `None` for ground; `Err` when the model has none.
+/// A body named as OpenSim set-ups name frames (see [`frame_index`]): `None` for
+/// ground; `Err` when the model has no such body.
 fn frame(model: &upright_model::Model, name: &str) -> Result<Option<usize>, ()> {
-    let bare = name
-        .trim()
-        .trim_start_matches("./")
-        .trim_start_matches('/')
-        .trim_start_matches("bodyset/");
-    match bare {
-        "ground" => Ok(None),
-        b => model.body_index(b).map(Some).ok_or(()),
+    match frame_index(model, name) {
+        Some(0) => Ok(None),
+        Some(b) => Ok(Some(b)),
+        None => Err(()),
     }
 }
 
@@ -247,6 +243,12 @@ impl Goal for ContactTracking {
         let mut groups = Vec::new();
         for (i, g) in self.groups.iter().enumerate() {
             let Some(f) = loads.forces.iter().find(|f| f.name == g.force) else {
+                if loads.disabled.contains(&g.force) {
+                    return Err(format!(
+                        "`groups[{i}].force` = \"{}\": {setup} disables that ExternalForce (appliesForce false or isDisabled true): accepted an enabled one",
+                        g.force
+                    ));
+                }
                 let names: Vec<&str> = loads.forces.iter().map(|f| f.name.as_str()).collect();
                 return Err(format!(
                     "`groups[{i}].force` = \"{}\": {setup} has no enabled ExternalForce of that name; it has: {}",

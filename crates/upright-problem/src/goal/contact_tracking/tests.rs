@@ -146,6 +146,17 @@ fn bad_input_names_the_file_the_key_and_what_is_accepted() {
     g.groups[0].alternative_bodies = vec!["/bodyset/prosthetic_foot_l".into()];
     assert!(g.bind(&context(&m)).is_ok());
 
+    // A disabled force is named as disabled.
+    let off = setup("disabled", Some("grf.mot"), DATA);
+    let xml = std::fs::read_to_string(&off).unwrap().replace(
+        "<applied_to_body>",
+        "<appliesForce>false</appliesForce><applied_to_body>",
+    );
+    std::fs::write(&off, xml).unwrap();
+    let e = goal(off.clone()).bind(&context(&m)).unwrap_err();
+    assert!(e.contains("disables that ExternalForce"), "{e}");
+    std::fs::remove_dir_all(off.parent().unwrap()).ok();
+
     let no_data = setup("nodata", None, DATA);
     let e = goal(no_data.clone()).bind(&context(&m)).unwrap_err();
     assert!(e.contains("names no <datafile>"), "{e}");
