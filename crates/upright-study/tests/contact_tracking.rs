@@ -6,7 +6,6 @@
 //! the goal's sums, projection, normalisation and quadrature, not the contact law.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use upright_analysis::process::read_table;
 use upright_analysis::process::spline::CubicSpline;
 use upright_model::dynamics::{contact_forces, kinematics};
@@ -14,25 +13,15 @@ use upright_problem::goal::contact_tracking::{ContactGroup, ContactTracking, Pro
 use upright_problem::goal::AnyGoal;
 use upright_problem::Formulation;
 use upright_study::prepare::prepare;
-use upright_study::study::Study;
 
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-}
+mod common;
 
 const INTACT: [&str; 6] = ["IF1", "IF2", "IF3", "IF4", "IF5", "IF6"];
 const PROSTHETIC: [&str; 6] = ["PF1", "PF2", "PF3", "PF4", "PF5", "PF6"];
 
 #[test]
 fn the_contact_tracking_term_is_its_definition_recomputed_from_the_solution() {
-    let mut study = Study::read(&repo("studies/sts_amputee_left.toml")).unwrap();
-    study.mesh.as_mut().unwrap().intervals = 10;
-    study.search.coarse_first = false;
-    let p = prepare(&study, &[]).unwrap();
-    let first = p.solve(None, None).unwrap();
-    assert!(first.converged(), "{}", first.status);
+    let (mut study, p, first) = common::nominal_on_ten_intervals();
     let model = p.transcription.ocp().functions().model().clone();
     let n = model.ndof();
     let pairs = |names: &[&str]| -> Vec<usize> {
@@ -151,14 +140,7 @@ fn the_contact_tracking_term_is_its_definition_recomputed_from_the_solution() {
         }
         sum / weight
     };
-    let mesh = sol.mesh_points();
-    let (mut want, mut k) = (0.0, 0);
-    while k + 2 < s.times.len() {
-        assert!(mesh[k] && !mesh[k + 1] && mesh[k + 2]);
-        let h = s.times[k + 2] - s.times[k];
-        want += h / 6.0 * (integrand(k) + 4.0 * integrand(k + 1) + integrand(k + 2));
-        k += 2;
-    }
+    let want = common::hermite_simpson(&sol, integrand);
     assert!(want > 1.0, "the changed forces cost something: {want}");
     assert!(
         (term - want).abs() <= 1e-9 * want,

@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use upright_analysis::process::read_table;
 use upright_analysis::process::spline::CubicSpline;
 use upright_model::coordinate::MotionType;
@@ -15,20 +14,11 @@ use upright_problem::Formulation;
 use upright_study::prepare::prepare;
 use upright_study::study::Study;
 
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(p)
-}
+mod common;
 
 #[test]
 fn the_tracking_term_is_its_definition_recomputed_from_the_solution() {
-    let mut study = Study::read(&repo("studies/sts_amputee_left.toml")).unwrap();
-    study.mesh.as_mut().unwrap().intervals = 10;
-    study.search.coarse_first = false;
-    let p = prepare(&study, &[]).unwrap();
-    let first = p.solve(None, None).unwrap();
-    assert!(first.converged(), "{}", first.status);
+    let (mut study, p, first) = common::nominal_on_ten_intervals();
     let model = p.transcription.ocp().functions().model().clone();
     let names = model.dof_names();
 
@@ -103,18 +93,7 @@ fn the_tracking_term_is_its_definition_recomputed_from_the_solution() {
         }
         sum
     };
-    let mesh = sol.mesh_points();
-    let mut want = 0.0;
-    let mut k = 0;
-    while k + 2 < s.times.len() {
-        assert!(
-            mesh[k] && !mesh[k + 1] && mesh[k + 2],
-            "Hermite-Simpson grid"
-        );
-        let h = s.times[k + 2] - s.times[k];
-        want += h / 6.0 * (integrand(k) + 4.0 * integrand(k + 1) + integrand(k + 2));
-        k += 2;
-    }
+    let want = common::hermite_simpson(&sol, integrand);
     assert!(want > 1e-3, "the shifted reference costs something: {want}");
     assert!(
         (term - want).abs() <= 1e-9 * want,
@@ -127,9 +106,12 @@ fn the_tracking_term_is_its_definition_recomputed_from_the_solution() {
 fn a_study_names_its_reference_relative_to_the_study_file() {
     let dir = std::env::temp_dir().join(format!("upright-tracking-rel-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("data")).unwrap();
-    let text = std::fs::read_to_string(repo("studies/sts_amputee_left.toml"))
+    let text = std::fs::read_to_string(common::repo("studies/sts_amputee_left.toml"))
         .unwrap()
-        .replace("../models/", &format!("{}/", repo("models").display()))
+        .replace(
+            "../models/",
+            &format!("{}/", common::repo("models").display()),
+        )
         + "\n[[goals]]\ntype = \"state-tracking\"\nweight = 1.0\nreference = \"data/ik.mot\"\n";
     let file = dir.join("study.toml");
     std::fs::write(&file, text).unwrap();

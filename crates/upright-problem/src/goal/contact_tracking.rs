@@ -97,10 +97,8 @@ pub struct Measured {
     pub projection: (Projection, [f64; 3]),
     /// m g (N), or m where gravity is zero.
     pub weight: f64,
-    /// The data's first and last time, in the motion's time.
-    pub span: (f64, f64),
-    /// The data file, for messages.
-    pub file: String,
+    /// The time the data covers, in the motion's time, and its file.
+    pub span: Span,
 }
 
 impl Measured {
@@ -222,11 +220,7 @@ impl Goal for ContactTracking {
     }
 
     fn time_span(bound: &Measured) -> Option<Span> {
-        Some(Span {
-            from: bound.span.0,
-            to: bound.span.1,
-            source: bound.file.clone(),
-        })
+        Some(bound.span.clone())
     }
 
     fn bind(&self, context: &GoalContext<'_>) -> Result<Measured, String> {
@@ -348,8 +342,11 @@ impl Goal for ContactTracking {
             groups,
             projection: (self.projection, n),
             weight: if gn > 0.0 { m * gn } else { m },
-            span: (time[0], time[time.len() - 1]),
-            file,
+            span: Span {
+                from: time[0],
+                to: time[time.len() - 1],
+                source: file,
+            },
         })
     }
 

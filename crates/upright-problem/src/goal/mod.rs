@@ -52,7 +52,7 @@ pub struct GoalPoint<'a, S> {
 }
 
 /// The time a goal's data covers (see [`Goal::time_span`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Span {
     /// First time (s).
     pub from: f64,

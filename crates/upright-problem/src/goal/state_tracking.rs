@@ -113,10 +113,8 @@ impl Tracked {
 pub struct References {
     /// Every tracked value and speed.
     pub tracked: Vec<Tracked>,
-    /// The first and last time of the reference, in the motion's time.
-    pub span: (f64, f64),
-    /// The reference file, for messages.
-    pub file: String,
+    /// The time the reference covers, in the motion's time, and its file.
+    pub span: Span,
 }
 
 /// Whether column (or weight key) `label` names coordinate `name`'s value (`speed`
@@ -307,12 +305,12 @@ impl StateTracking {
                 dofs.join(", ")
             ));
         }
-        let span = (time[0], time[time.len() - 1]);
-        Ok(References {
-            tracked,
-            span,
-            file,
-        })
+        let span = Span {
+            from: time[0],
+            to: time[time.len() - 1],
+            source: file,
+        };
+        Ok(References { tracked, span })
     }
 }
 
@@ -351,11 +349,7 @@ impl Goal for StateTracking {
     }
 
     fn time_span(bound: &References) -> Option<Span> {
-        Some(Span {
-            from: bound.span.0,
-            to: bound.span.1,
-            source: bound.file.clone(),
-        })
+        Some(bound.span.clone())
     }
 
     fn bind(&self, context: &GoalContext<'_>) -> Result<References, String> {

@@ -41,6 +41,20 @@ fn setup_in(name: &str, datafile: Option<&str>, data: &str, frame: &str) -> Path
     p
 }
 
+/// The point at time `t` in pose `q` at rest (`zeros`: a zero per coordinate).
+fn at_rest<'a>(m: &'a Model, t: f64, q: &'a [f64], zeros: &'a [f64]) -> GoalPoint<'a, f64> {
+    GoalPoint {
+        model: m,
+        time: t,
+        q,
+        speeds: zeros,
+        accelerations: zeros,
+        effort_controls: &[],
+        muscles: None,
+        control_rates: None,
+    }
+}
+
 const DATA: &str = "grf\ninDegrees=no\nendheader\ntime\tr_vx\tr_vy\tr_vz\n0\t1\t300\t0\n0.5\t2\t310\t0\n1\t3\t320\t0\n1.5\t4\t330\t0\n";
 
 fn goal(external_loads: PathBuf) -> ContactTracking {
@@ -78,21 +92,12 @@ fn the_integrand_is_the_squared_error_of_the_summed_spheres_over_the_weight() {
     g.projection = Projection::Vector;
     g.projection_vector = Some([0.0, 3.0, 0.0]);
     let b = g.bind(&context(&m)).unwrap();
-    assert_eq!(b.span, (0.0, 1.5));
+    assert_eq!((b.span.from, b.span.to), (0.0, 1.5));
     // The sitting default pose with the pelvis lowered into the floor's reach.
     let mut q = m.default_q();
     q[m.dof_index("pelvis_ty").unwrap()] -= 0.003;
     let zeros = vec![0.0; q.len()];
-    let point = GoalPoint {
-        model: &m,
-        time: 0.5,
-        q: &q,
-        speeds: &zeros,
-        accelerations: &zeros,
-        effort_controls: &[],
-        muscles: None,
-        control_rates: None,
-    };
+    let point = at_rest(&m, 0.5, &q, &zeros);
     let kin = kinematics(&m, &q, &zeros, &zeros);
     let c = contact_forces(&m, &kin);
     let fy: f64 = ["IF1", "IF5"]
@@ -192,16 +197,7 @@ fn a_force_expressed_in_a_body_is_rotated_into_ground() {
     q[m.dof_index("pelvis_tilt").unwrap()] = std::f64::consts::FRAC_PI_2;
     q[m.dof_index("pelvis_ty").unwrap()] = 5.0;
     let zeros = vec![0.0; q.len()];
-    let point = GoalPoint {
-        model: &m,
-        time: 0.0,
-        q: &q,
-        speeds: &zeros,
-        accelerations: &zeros,
-        effort_controls: &[],
-        muscles: None,
-        control_rates: None,
-    };
+    let point = at_rest(&m, 0.0, &q, &zeros);
     // Off the floor, the spheres bear nothing: the error is the measured force, (1, 300, 0)
     // in the pelvis, (-300, 1, 0) in ground.
     let got = g.integrand(&b, &point) * m.total_mass() * 9.80665;

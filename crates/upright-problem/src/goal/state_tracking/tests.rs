@@ -98,7 +98,7 @@ fn integrand_is_the_weighted_squared_distance_to_the_splined_reference() {
         g.weights.insert("hip_flexion_r".into(), 3.0);
         let b = g.bind(&context(&m)).unwrap();
         assert_eq!(b.tracked.len(), 2, "only the columns the table holds");
-        assert_eq!(b.span, (0.0, 2.0));
+        assert_eq!((b.span.from, b.span.to), (0.0, 2.0));
         let mut q = vec![0.0; m.ndof()];
         let u = vec![0.0; m.ndof()];
         q[knee] = 0.3;
@@ -287,7 +287,7 @@ fn speed_columns_are_tracked_in_their_units_with_their_own_weights() {
     g.weights
         .insert("/jointset/knee_r/knee_angle_r/speed".into(), 0.25);
     let b = g.bind(&context(&m)).unwrap();
-    assert_eq!(b.span, (-0.5, 1.5));
+    assert_eq!((b.span.from, b.span.to), (-0.5, 1.5));
     let signals: Vec<(Signal, f64)> = b.tracked.iter().map(|s| (s.signal, s.weight)).collect();
     assert_eq!(signals, vec![(Signal::Value, 1.0), (Signal::Speed, 0.25)]);
     let mut q = vec![0.0; m.ndof()];
