@@ -205,8 +205,14 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         if !quiet {
             let left = elapsed / count as f64 * (starts - count) as f64;
             eprintln!(
-                "start {} ({}): {} after {} iterations, objective {:.6}, {:.1} s; {count}/{starts} done, about {left:.0} s left",
-                r.index, r.strategy, r.status, r.iterations, r.objective, r.seconds
+                "start {} ({}): {} after {} iterations{}, objective {:.6}, {:.1} s; {count}/{starts} done, about {left:.0} s left",
+                r.index,
+                r.strategy,
+                r.status,
+                r.iterations,
+                if r.budget_spent { " (iteration budget spent)" } else { "" },
+                r.objective,
+                r.seconds
             );
         }
     };
@@ -243,7 +249,7 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
         );
         for r in &search.starts {
             println!(
-                "  start {:>2} {:<14} {:<22} {:>4} its{}  objective {:.6}  optimum {}",
+                "  start {:>2} {:<14} {:<22} {:>4} its{}  objective {:.6}  optimum {}{}",
                 r.index,
                 r.strategy,
                 r.status.to_string(),
@@ -251,7 +257,11 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
                 r.coarse_iterations
                     .map_or(String::new(), |c| format!(" (+{c} coarse)")),
                 r.objective,
-                r.optimum.map_or("-".to_string(), |o| o.to_string())
+                r.optimum.map_or("-".to_string(), |o| o.to_string()),
+                match r.budget_spent {
+                    true => "  (given up: iteration budget spent)",
+                    false => "",
+                }
             );
         }
     }

@@ -144,6 +144,49 @@ fn from_file(prepared: &Prepared, k: usize) -> bool {
     prepared.study.search.strategy(k) == Strategy::Via && prepared.study.first_guess.file.is_some()
 }
 
+/// Counts a start's solver iterations against the search's `iteration_budget`: every
+/// report of the solver (both meshes, the restoration phase's inner iterations included)
+/// spends one. The count depends on the start's own solve alone, never on the clock or on
+/// the other starts, so a start given up is given up on every machine.
+pub struct Budget {
+    limit: Option<usize>,
+    spent: AtomicUsize,
+}
+
+impl Budget {
+    /// A budget of `limit` iterations (`None`: unlimited).
+    pub fn new(limit: Option<usize>) -> Self {
+        Self {
+            limit,
+            spent: AtomicUsize::new(0),
+        }
+    }
+
+    /// Spends one iteration; false once more than the budget has been asked for (the
+    /// solver's callback then asks it to stop).
+    pub fn spend(&self) -> bool {
+        let n = self.spent.fetch_add(1, Ordering::SeqCst) + 1;
+        self.limit.is_none_or(|l| n <= l)
+    }
+
+    /// Whether the solve asked for more iterations than the budget holds.
+    pub fn exhausted(&self) -> bool {
+        self.limit
+            .is_some_and(|l| self.spent.load(Ordering::SeqCst) > l)
+    }
+}
+
+/// How one start ended: its solution (on the study's mesh), the coarse solve's
+/// iterations, and whether its iteration budget ran out.
+pub struct StartOutcome {
+    /// The start's solution on the study's mesh.
+    pub solution: Solution,
+    /// Iterations on the coarse mesh first, if any.
+    pub coarse_iterations: Option<usize>,
+    /// Whether the start was given up at its iteration budget.
+    pub budget_spent: bool,
+}
+
 /// Start `k` on problems of its own, built afresh from `prepared`'s study: a solve
 /// leaves state in its transcription (caches, adaptive choices) that would make a start's
 /// last digits depend on which starts ran before it, or beside it, on the same problem.
@@ -151,7 +194,7 @@ fn fresh_start(
     prepared: &Prepared,
     k: usize,
     iteration: IterationReport<'_>,
-) -> Result<(Solution, Option<usize>), String> {
+) -> Result<StartOutcome, String> {
     let own = prepare_reusing(&prepared.study, prepared)?;
     // A trajectory file is already a guess of the motion: solved on the coarse mesh first
     // it would lose what the coarse mesh cannot hold (from its own 12-interval optimum the
@@ -164,31 +207,39 @@ fn fresh_start(
 }
 
 /// Start `k`: on the coarse problem first when there is one, then on `prepared`'s mesh
-/// from that solution; the solution and the coarse solve's iterations.
+/// from that solution, within the search's iteration budget (a budget spent on the coarse
+/// mesh leaves the fine solve one report: it ends where the coarse solution puts it).
 fn solve_start(
     prepared: &Prepared,
     coarse: Option<&Prepared>,
     k: usize,
     iteration: IterationReport<'_>,
-) -> Result<(Solution, Option<usize>), String> {
+) -> Result<StartOutcome, String> {
+    let budget = Budget::new(prepared.study.search.iteration_budget);
     let mut fine = |it: &Iteration| {
         iteration(k, "fine", it);
-        true
+        budget.spend()
     };
-    match coarse {
-        None => prepared
-            .solve_guess(&start_guess(prepared, k)?, Some(&mut fine))
-            .map(|s| (s, None)),
+    let (solution, coarse_iterations) = match coarse {
+        None => (
+            prepared.solve_guess(&start_guess(prepared, k)?, Some(&mut fine))?,
+            None,
+        ),
         Some(c) => {
             let mut on_coarse = |it: &Iteration| {
                 iteration(k, "coarse", it);
-                true
+                budget.spend()
             };
             let first = c.solve_guess(&start_guess(c, k)?, Some(&mut on_coarse))?;
             let s = prepared.solve(Some(first.reached()), Some(&mut fine))?;
-            Ok((s, Some(first.iterations)))
+            (s, Some(first.iterations))
         }
-    }
+    };
+    Ok(StartOutcome {
+        solution,
+        coarse_iterations,
+        budget_spent: budget.exhausted(),
+    })
 }
 
 /// Whether converged solutions `a` and `b` are the same optimum.
@@ -240,7 +291,7 @@ pub fn search(
 
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
-    type Outcome = Result<(Solution, Option<usize>, f64), String>;
+    type Outcome = Result<(StartOutcome, f64), String>;
     let results: Mutex<Vec<Option<Outcome>>> = Mutex::new((0..n).map(|_| None).collect());
     std::thread::scope(|scope| {
         for _ in 0..jobs.clamp(1, n) {
@@ -252,14 +303,15 @@ pub fn search(
                 let t0 = Instant::now();
                 let r = on_one_thread(|| fresh_start(prepared, k, iteration))
                     .and_then(|r| r)
-                    .map(|(s, c)| (s, c, t0.elapsed().as_secs_f64()));
-                let record = r.as_ref().ok().map(|(s, c, secs)| StartRecord {
+                    .map(|o| (o, t0.elapsed().as_secs_f64()));
+                let record = r.as_ref().ok().map(|(o, secs)| StartRecord {
                     index: k,
                     strategy: strategy_label(prepared, k),
-                    status: s.status,
-                    iterations: s.iterations,
-                    coarse_iterations: *c,
-                    objective: s.objective,
+                    status: o.solution.status,
+                    iterations: o.solution.iterations,
+                    coarse_iterations: o.coarse_iterations,
+                    budget_spent: o.budget_spent,
+                    objective: o.solution.objective,
                     seconds: *secs,
                     optimum: None,
                 });
@@ -278,12 +330,14 @@ pub fn search(
         .map_err(|_| "a search thread panicked".to_string())?;
     let mut solved: Vec<(usize, Solution, f64)> = Vec::new();
     let mut coarse_its: Vec<Option<usize>> = vec![None; n];
+    let mut spent = vec![false; n];
     let mut errors = Vec::new();
     for (k, r) in all.into_iter().enumerate() {
         match r {
-            Some(Ok((s, c, secs))) => {
-                coarse_its[k] = c;
-                solved.push((k, s, secs));
+            Some(Ok((o, secs))) => {
+                coarse_its[k] = o.coarse_iterations;
+                spent[k] = o.budget_spent;
+                solved.push((k, o.solution, secs));
             }
             Some(Err(e)) => errors.push(format!("start {k}: {e}")),
             None => errors.push(format!("start {k}: not run")),
@@ -307,6 +361,7 @@ pub fn search(
             status: s.status,
             iterations: s.iterations,
             coarse_iterations: coarse_its[*k],
+            budget_spent: spent[*k],
             objective: s.objective,
             seconds: *secs,
             optimum,

@@ -577,7 +577,10 @@ fn polish_member(
             continue;
         }
         let t = p.read_trajectory(&dirs[j].join("solution.sto"))?;
-        let mut progress = member_progress(i, report);
+        let mut reporting = member_progress(i, report);
+        // Held to the search's iteration budget, like the member's own starts.
+        let budget = crate::search::Budget::new(study.search.iteration_budget);
+        let mut progress = |it: &upright_ocp::Iteration| reporting(it) && budget.spend();
         let sol = p.solve(Some(&t), Some(&mut progress))?;
         let after = if sol.converged() {
             sol.objective

@@ -178,3 +178,70 @@ fn a_problem_reusing_found_postures_equals_one_set_up_from_scratch() {
     assert_eq!(reused.task.q_start, scratch.task.q_start);
     assert_ne!(reused.task.q_start, p.task.q_start);
 }
+
+/// A start past its `iteration_budget` is given up: it ends `stopped`, marked as such,
+/// and a budget spent on the coarse mesh leaves the fine solve no iteration. The count is
+/// the solve's own, so the search is the same with one and two threads; a budget the
+/// starts never reach changes nothing, to the bit.
+#[test]
+fn a_start_past_its_iteration_budget_is_given_up_the_same_way_on_any_threads() {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../studies/sts_amputee_left.toml");
+    let mut study = Study::read(&path).unwrap();
+    study.mesh.as_mut().unwrap().intervals = 10;
+    study.search.starts = 2;
+    study.search.strategies = vec![Strategy::Via];
+    study.search.coarse_first = true;
+    study.solver.max_iterations = 150;
+    let key = |s: &upright_study::output::SearchSummary| {
+        s.starts
+            .iter()
+            .map(|r| {
+                (
+                    r.status,
+                    r.iterations,
+                    r.coarse_iterations,
+                    r.budget_spent,
+                    r.objective.to_bits(),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+
+    let free = prepare(&study, &[]).unwrap();
+    let (_, unlimited) = search(&free, 2, &|_, _, _| {}, &|_, _, _| {}).unwrap();
+    assert!(unlimited.starts.iter().all(|r| !r.budget_spent));
+    assert!(
+        unlimited
+            .starts
+            .iter()
+            .all(|r| r.coarse_iterations.unwrap() > 10),
+        "{unlimited:?}"
+    );
+
+    study.search.iteration_budget = Some(10);
+    let tight = prepare(&study, &[]).unwrap();
+    let (_, one) = search(&tight, 1, &|_, _, _| {}, &|_, _, _| {}).unwrap();
+    let (_, two) = search(&tight, 2, &|_, _, _| {}, &|_, _, _| {}).unwrap();
+    assert_eq!(
+        key(&one),
+        key(&two),
+        "the budget counts iterations, not time"
+    );
+    for r in &one.starts {
+        assert!(r.budget_spent, "{r:?}");
+        assert_eq!(r.status, upright_ocp::SolveStatus::Stopped, "{r:?}");
+        assert!(r.coarse_iterations.unwrap() <= 10, "{r:?}");
+        assert_eq!(r.iterations, 0, "the coarse mesh spent the budget: {r:?}");
+        assert_eq!(r.optimum, None);
+    }
+
+    study.search.iteration_budget = Some(100_000);
+    let loose = prepare(&study, &[]).unwrap();
+    let (_, roomy) = search(&loose, 2, &|_, _, _| {}, &|_, _, _| {}).unwrap();
+    assert_eq!(
+        key(&roomy),
+        key(&unlimited),
+        "a budget never reached changes nothing"
+    );
+}

@@ -18,6 +18,9 @@ pub struct StartRecord {
     /// Solver iterations on the coarse mesh first (`coarse_first`), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coarse_iterations: Option<usize>,
+    /// Whether the start was given up at the search's `iteration_budget`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub budget_spent: bool,
     /// Objective reached.
     pub objective: f64,
     /// Wall-clock time of its solve (s).

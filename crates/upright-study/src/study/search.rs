@@ -15,6 +15,13 @@
 //! intervals, and the fine problem starts from that solution (a shorter path to the
 //! optimum from a rough guess; see BENCHMARKS.md).
 //!
+//! With `iteration_budget = N` a start is given up after N solver iterations (both meshes
+//! together, the restoration phase's inner iterations included, as the solver reports
+//! them): a start heading nowhere ends `stopped` and is marked in the summary instead of
+//! holding the search up. The count is a property of the start's own solve, so the
+//! search's result still depends on the study alone. A sweep's member starts and its
+//! polishing solves are held to the same budget.
+//!
 //! Start `k` (from 0) uses `strategies[k]`; starts beyond the list are perturbations
 //! (each other strategy gives one guess only). A perturbation's numbers depend on `seed`
 //! and `k` alone, so the search is the same on every machine and with any number of
@@ -71,6 +78,10 @@ pub struct Search {
     /// Solve every start on half the mesh intervals first (default false).
     #[serde(default)]
     pub coarse_first: bool,
+    /// Solver iterations after which a start is given up (both meshes, the
+    /// restoration phase's included; default: none).
+    #[serde(default)]
+    pub iteration_budget: Option<usize>,
 }
 
 fn one() -> usize {
@@ -97,6 +108,7 @@ impl Default for Search {
             seed: seed(),
             perturbation: amplitude(),
             coarse_first: false,
+            iteration_budget: None,
         }
     }
 }
@@ -119,14 +131,22 @@ impl Search {
                 "search.perturbation = {a} must be finite and > 0 (rad)"
             ));
         }
+        if self.iteration_budget == Some(0) {
+            return Err(
+                "search.iteration_budget = 0: give at least 1 (solver iterations per start)".into(),
+            );
+        }
         Ok(())
     }
 
     /// Whether a prediction goes through the search (several starts, a coarse mesh first,
-    /// or a single start other than the via guess) rather than one solve from the first
-    /// guess.
+    /// a single start other than the via guess, or an iteration budget) rather than one
+    /// solve from the first guess.
     pub fn is_search(&self) -> bool {
-        self.starts > 1 || self.coarse_first || self.strategy(0) != Strategy::Via
+        self.starts > 1
+            || self.coarse_first
+            || self.strategy(0) != Strategy::Via
+            || self.iteration_budget.is_some()
     }
 
     /// The strategy of start `k`.
@@ -164,6 +184,12 @@ mod tests {
         }
         let zero: Search = toml::from_str("starts = 0").unwrap();
         assert!(zero.check().is_err());
+        let no_budget: Search = toml::from_str("iteration_budget = 0").unwrap();
+        let e = no_budget.check().unwrap_err();
+        assert!(e.contains("iteration_budget = 0"), "{e}");
+        let budget: Search = toml::from_str("iteration_budget = 300").unwrap();
+        budget.check().unwrap();
+        assert_eq!(budget.iteration_budget, Some(300));
         assert_eq!(Search::default().starts, 1);
     }
 }
