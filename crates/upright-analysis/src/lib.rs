@@ -3,7 +3,8 @@
 //! agreement figures ([`metrics`]) and the validation tables ([`validation`]); published
 //! sit-to-stand reference values ([`normative`]) and plausibility bands ([`bands`]);
 //! the processing of measured joint angles ([`process`]: the `.sto`/`.mot`/CSV table
-//! reader, filter, splines, onset and end, normalisation, mean ± SD).
+//! reader, filter, splines, onset and end, normalisation, mean ± SD); the layout of
+//! OpenSim's table files, read and written in one place ([`sto`]).
 //!
 //! Must not know: how a prediction is made (studies, formulations, solvers); it reads
 //! tables and values.
@@ -14,6 +15,7 @@ pub mod experiment;
 pub mod metrics;
 pub mod normative;
 pub mod process;
+pub mod sto;
 pub mod validation;
 pub mod window;
 

@@ -1,9 +1,10 @@
-//! OpenSim `.sto` tables in the MocoTrajectory layout: a name line, `key=value` header
-//! lines ending with `inDegrees` and `endheader`, a tab-separated label row starting
-//! with `time`, then one row per time.
+//! OpenSim `.sto` tables of simulated motions: a name line, `key=value` header lines
+//! ending with `inDegrees` and `endheader`, a tab-separated label row starting with
+//! `time`, then one row per time, numbers in 17-digit scientific notation. The layout
+//! itself is written by upright-analysis's `sto` module, which every table writer and
+//! reader shares.
 
 use crate::error::{Result, SimError};
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// A table to write: `labels` excludes `time`; each row is `(time, values)`.
@@ -22,37 +23,23 @@ pub struct StoTable<'a> {
 }
 
 impl StoTable<'_> {
-    /// The file's text.
+    /// The file's text (its layout is upright-analysis's [`upright_analysis::sto`]).
     pub fn to_text(&self) -> String {
-        let mut s = String::new();
-        let _ = writeln!(s, "{}", self.name);
-        let _ = writeln!(s, "version=1");
-        let _ = writeln!(s, "nRows={}", self.rows.len());
-        let _ = writeln!(s, "nColumns={}", self.labels.len() + 1);
-        for (k, v) in &self.header {
-            let _ = writeln!(s, "{k}={v}");
-        }
-        let _ = writeln!(s, "DataType=double");
-        let _ = writeln!(
-            s,
+        let mut preamble = vec![
+            self.name.to_string(),
+            "version=1".into(),
+            format!("nRows={}", self.rows.len()),
+            format!("nColumns={}", self.labels.len() + 1),
+        ];
+        preamble.extend(self.header.iter().map(|(k, v)| format!("{k}={v}")));
+        preamble.push("DataType=double".into());
+        preamble.push(format!(
             "inDegrees={}",
             if self.in_degrees { "yes" } else { "no" }
-        );
-        let _ = writeln!(s, "endheader");
-        s.push_str("time");
-        for l in &self.labels {
-            s.push('\t');
-            s.push_str(l);
-        }
-        s.push('\n');
-        for (t, row) in &self.rows {
-            let _ = write!(s, "{t:.17e}");
-            for v in row {
-                let _ = write!(s, "\t{v:.17e}");
-            }
-            s.push('\n');
-        }
-        s
+        ));
+        let labels = std::iter::once("time").chain(self.labels.iter().map(String::as_str));
+        let rows = self.rows.iter().map(|(t, r)| (*t, r.as_slice()));
+        upright_analysis::sto::write(&preamble, labels, rows, |v| format!("{v:.17e}"))
     }
 
     /// Write to `path`.

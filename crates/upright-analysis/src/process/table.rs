@@ -1,5 +1,6 @@
 //! Time-series tables from OpenSim `.sto` / `.mot` files or CSV.
 
+use crate::sto::{self, Separator};
 use std::path::Path;
 
 /// Errors reading a table, each naming the file and line.
@@ -64,12 +65,11 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table, TableError> {
     parse_keyed_table(text, file, &["time"])
 }
 
-/// The line (1-based) of a table's column names: the one after `endheader` in a
-/// `.sto`/`.mot`, the first of a CSV.
+/// The line (1-based) of a table's column names: the first non-empty one after
+/// `endheader` in a `.sto`/`.mot`, the first of a CSV.
 pub fn names_line(text: &str) -> usize {
-    text.lines()
-        .position(|l| l.trim() == "endheader")
-        .map_or(1, |k| k + 2)
+    let body = sto::header(text).body;
+    sto::lines_from(text, body).next().map_or(body, |(n, _)| n)
 }
 
 /// Parses a table whose first column is named one of `keys` (e.g. `percent` for data over
@@ -80,36 +80,27 @@ pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table,
         line,
         message,
     };
-    let lines: Vec<&str> = text.lines().collect();
-    let mut in_degrees = None;
-    let start = names_line(text) - 1;
-    let csv = start == 0;
-    for l in &lines[..start.saturating_sub(1)] {
-        if let Some(v) = l.trim().strip_prefix("inDegrees=") {
-            in_degrees = Some(v.trim() == "yes");
-        }
-    }
-    let split = |l: &str| -> Vec<String> {
-        if csv {
-            l.split(',').map(|s| s.trim().to_string()).collect()
-        } else {
-            l.split(['\t', ' '])
-                .filter(|s| !s.is_empty())
-                .map(String::from)
-                .collect()
-        }
+    let head = sto::header(text);
+    let sep = match head.ended {
+        true => Separator::Whitespace,
+        false => Separator::Comma,
     };
-    let Some(header) = lines.get(start) else {
+    let in_degrees = head.get("inDegrees").map(|v| v == "yes");
+    let mut body = sto::lines_from(text, head.body);
+    let Some((names_at, header)) = body.next() else {
         return Err(err(
-            start + 1,
+            head.body,
             "no column-name line (expected `time` then one name per column)".into(),
         ));
     };
-    let names = split(header);
+    let names: Vec<String> = sto::fields(header, sep)
+        .into_iter()
+        .map(String::from)
+        .collect();
     if !names.first().is_some_and(|s| keys.contains(&s.as_str())) || names.len() < 2 {
         let keys: Vec<String> = keys.iter().map(|k| format!("`{k}`")).collect();
         return Err(err(
-            start + 1,
+            names_at,
             format!(
                 "the first column must be {} followed by at least one column; found {names:?}",
                 keys.join(" or ")
@@ -119,14 +110,11 @@ pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table,
     let ncol = names.len() - 1;
     let mut time = Vec::new();
     let mut columns = vec![Vec::new(); ncol];
-    for (k, l) in lines.iter().enumerate().skip(start + 1) {
-        if l.trim().is_empty() {
-            continue;
-        }
-        let fields = split(l);
+    for (n, l) in body {
+        let fields = sto::fields(l, sep);
         if fields.len() != ncol + 1 {
             return Err(err(
-                k + 1,
+                n,
                 format!(
                     "{} values, expected {} (time and {} columns)",
                     fields.len(),
@@ -139,16 +127,16 @@ pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table,
         for f in &fields {
             let v: f64 = f
                 .parse()
-                .map_err(|_| err(k + 1, format!("`{f}` is not a number")))?;
+                .map_err(|_| err(n, format!("`{f}` is not a number")))?;
             if !v.is_finite() {
-                return Err(err(k + 1, format!("`{f}` is not finite")));
+                return Err(err(n, format!("`{f}` is not finite")));
             }
             row.push(v);
         }
         if let Some(&last) = time.last() {
             if row[0] <= last {
                 return Err(err(
-                    k + 1,
+                    n,
                     format!(
                         "{} {} does not increase (previous {last})",
                         names[0], row[0]
@@ -163,7 +151,7 @@ pub fn parse_keyed_table(text: &str, file: &str, keys: &[&str]) -> Result<Table,
     }
     if time.len() < 4 {
         return Err(err(
-            lines.len(),
+            text.lines().count(),
             format!("{} data rows; at least 4 are needed", time.len()),
         ));
     }

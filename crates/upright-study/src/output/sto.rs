@@ -10,8 +10,8 @@
 
 use super::error::{io, OutputError, Result};
 use super::number;
-use std::fmt::Write as _;
 use std::path::Path;
+use upright_analysis::sto::{self, Separator};
 
 /// The column blocks of a MocoTrajectory, in file order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -183,25 +183,17 @@ impl MocoTable {
             header.push((k.clone(), v.clone()));
         }
         header.sort_by(|a, b| a.0.cmp(&b.0));
-        let mut s = String::new();
-        for (k, v) in &header {
-            let _ = writeln!(s, "{k}={v}");
-        }
-        s.push_str("DataType=double\nversion=3\nendheader\ntime");
-        for l in self.labels.iter().flatten() {
-            s.push('\t');
-            s.push_str(l);
-        }
-        s.push('\n');
-        for (t, row) in self.times.iter().zip(&self.rows) {
-            s.push_str(&number::format(*t));
-            for v in row {
-                s.push('\t');
-                s.push_str(&number::format(*v));
-            }
-            s.push('\n');
-        }
-        Ok(s)
+        let mut preamble: Vec<String> = header.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        preamble.push("DataType=double".into());
+        preamble.push("version=3".into());
+        let labels =
+            std::iter::once("time").chain(self.labels.iter().flatten().map(String::as_str));
+        let rows = self
+            .times
+            .iter()
+            .zip(&self.rows)
+            .map(|(t, r)| (*t, r.as_slice()));
+        Ok(sto::write(&preamble, labels, rows, number::format))
     }
 
     /// Write the table to `path`.
@@ -219,22 +211,16 @@ impl MocoTable {
     /// `endheader` without `=` (a name line) are ignored; labels and fields are
     /// tab-separated.
     pub fn parse(text: &str, file: &str) -> Result<Self> {
-        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
-        let mut header: Vec<(usize, String, String)> = Vec::new();
-        let mut ended = false;
-        for (n, raw) in lines.by_ref() {
-            let line = raw.trim();
-            if line == "endheader" {
-                ended = true;
-                break;
-            }
-            if let Some((k, v)) = line.split_once('=') {
-                header.push((n, k.trim().to_string(), v.trim().to_string()));
-            }
-        }
-        if !ended {
+        let head = sto::header(text);
+        if !head.ended {
             return Err(OutputError::NoEndHeader { file: file.into() });
         }
+        let header: Vec<(usize, String, String)> = head
+            .entries
+            .iter()
+            .map(|&(n, k, v)| (n, k.to_string(), v.to_string()))
+            .collect();
+        let mut lines = sto::lines_from(text, head.body);
         let mut table = MocoTable::default();
         let mut sizes = [0usize; 7];
         for b in Block::ALL {
@@ -271,16 +257,15 @@ impl MocoTable {
                 table.metadata.push((k.clone(), v.clone()));
             }
         }
-        let Some((label_line, label_text)) = lines.by_ref().find(|(_, l)| !l.trim().is_empty())
-        else {
+        let Some((label_line, label_text)) = lines.next() else {
             return Err(OutputError::BadLabels {
                 file: file.into(),
                 line: text.lines().count() + 1,
                 found: "end of file".into(),
             });
         };
-        let labels: Vec<&str> = label_text.trim_end_matches('\r').split('\t').collect();
-        if labels.first().map(|l| l.trim()) != Some("time") {
+        let labels = sto::fields(label_text, Separator::Tab);
+        if labels.first() != Some(&"time") {
             return Err(OutputError::BadLabels {
                 file: file.into(),
                 line: label_line,
@@ -305,12 +290,8 @@ impl MocoTable {
                 .collect();
             start += k;
         }
-        for (n, raw) in lines {
-            let line = raw.trim_end_matches('\r');
-            if line.trim().is_empty() {
-                continue;
-            }
-            let fields: Vec<&str> = line.split('\t').collect();
+        for (n, line) in lines {
+            let fields = sto::fields(line, Separator::Tab);
             if fields.len() != labels.len() {
                 return Err(OutputError::RowLength {
                     file: file.into(),
