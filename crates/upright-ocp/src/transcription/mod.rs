@@ -210,10 +210,7 @@ impl<F: OcpFunctions> Transcription<F> {
             dynamics_pattern: Vec::new(),
             local_patterns: None,
         };
-        t.dynamics_pattern = t.probe_dynamics_pattern();
-        if t.settings.sparse_local_patterns {
-            t.local_patterns = Some(t.probe_local_patterns());
-        }
+        (t.dynamics_pattern, t.local_patterns) = t.probe_patterns(t.settings.sparse_local_patterns);
         t.parallel_now.store(
             t.settings.parallel == Parallelism::Always,
             Ordering::Relaxed,

@@ -20,14 +20,20 @@ impl<F: OcpFunctions> Transcription<F> {
         bounds
     }
 
-    /// Structural patterns of a point's Jacobian and Hessian: the union over probe
-    /// points (random within the variable bounds, at the first, middle and last grid
-    /// points) of the dense derivatives' nonzero or NaN entries, the Hessian's with random
-    /// output weights.
-    pub(super) fn probe_local_patterns(&self) -> (Vec<bool>, Vec<bool>) {
-        let d = self.dims;
-        let (nz, no) = (d.nz_point(), d.no_point());
+    /// The set-up's probe points: at the first, middle and last grid points, two points
+    /// drawn inside the variable bounds by a seeded generator (each with random positive
+    /// output weights for the Lagrangian's Hessian) and one at fixed, different fractions
+    /// of each variable's range (weights 1).
+    fn setup_probes(&self) -> Vec<(usize, Vec<f64>, Vec<f64>)> {
+        let no = self.dims.no_point();
         let bounds = self.local_bounds();
+        let npts = self.grid.len();
+        let inside = |b: &Bounds, u: f64| match (b.lower.is_finite(), b.upper.is_finite()) {
+            (true, true) => b.lower + u * (b.upper - b.lower),
+            (true, false) => b.lower + u,
+            (false, true) => b.upper - u,
+            (false, false) => 2.0 * u - 1.0,
+        };
         let mut seed = 0x2545_f491_4f6c_dd1d_u64;
         let mut r = move || {
             seed = seed
@@ -35,30 +41,50 @@ impl<F: OcpFunctions> Transcription<F> {
                 .wrapping_add(1_442_695_040_888_963_407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut jac_nz = vec![false; no * nz];
-        let mut hes_nz = vec![false; nz * nz];
-        let npts = self.grid.len();
-        let mut vals = vec![0.0; no];
-        let mut jac = vec![0.0; no * nz];
-        let mut hes = vec![0.0; nz * nz];
+        let mut probes = Vec::new();
         for k in [0, npts / 2, npts.saturating_sub(1)] {
             for _ in 0..2 {
+                let z: Vec<f64> = bounds.iter().map(|b| inside(b, 0.15 + 0.7 * r())).collect();
+                let w: Vec<f64> = (0..no).map(|_| 0.5 + r()).collect();
+                probes.push((k, z, w));
+            }
+        }
+        if npts > 0 {
+            for (k, t) in [(0, 0.5), (npts / 2, 0.29), (npts - 1, 0.71)] {
                 let z: Vec<f64> = bounds
                     .iter()
-                    .map(|b| {
-                        let u = 0.15 + 0.7 * r();
-                        match (b.lower.is_finite(), b.upper.is_finite()) {
-                            (true, true) => b.lower + u * (b.upper - b.lower),
-                            (true, false) => b.lower + u,
-                            (false, true) => b.upper - u,
-                            (false, false) => 2.0 * u - 1.0,
-                        }
-                    })
+                    .enumerate()
+                    .map(|(a, b)| inside(b, (t + 0.137 * a as f64).fract()))
                     .collect();
-                let pf = self.point_fn(k);
-                jacobian(&pf, &z, &mut vals, &mut jac);
-                mark_pattern(&jac, &mut jac_nz);
-                let w: Vec<f64> = (0..no).map(|_| 0.5 + r()).collect();
+                probes.push((k, z, vec![1.0; no]));
+            }
+        }
+        probes
+    }
+
+    /// The one probing pass of the set-up, over [`Self::setup_probes`]: the dependence of
+    /// the point's outputs on its local variables (NaN-seeded, so a derivative that
+    /// happens to vanish at a probe point still counts; see [`mark_dependence`]), whose
+    /// first `nx` rows are the dynamics', and with `hessians` the structural pattern of
+    /// the point Lagrangian's Hessian (the union of its nonzero or NaN entries). Defect rows
+    /// then carry only the columns their dynamics touch: for the implicit multibody form
+    /// `f = (q̇, q̈)` three or four per point instead of every local variable, which keeps
+    /// the KKT matrix sparse.
+    pub(super) fn probe_patterns(
+        &self,
+        hessians: bool,
+    ) -> (Vec<bool>, Option<(Vec<bool>, Vec<bool>)>) {
+        let d = self.dims;
+        let (nz, no) = (d.nz_point(), d.no_point());
+        let mut jac_nz = vec![false; no * nz];
+        let mut hes_nz = vec![false; nz * nz];
+        if nz == 0 {
+            return (vec![false; d.nx * nz], hessians.then_some((jac_nz, hes_nz)));
+        }
+        let mut hes = vec![0.0; nz * nz];
+        for (k, z, w) in self.setup_probes() {
+            mark_dependence(&self.point_fn(k), &z, &mut jac_nz);
+            if hessians {
                 let lag = PointLagrangian {
                     point: self.point_fn(k),
                     alpha: &w,
@@ -69,7 +95,8 @@ impl<F: OcpFunctions> Transcription<F> {
                 mark_pattern(&hes, &mut hes_nz);
             }
         }
-        (jac_nz, hes_nz)
+        let dynamics = jac_nz[..d.nx * nz].to_vec();
+        (dynamics, hessians.then_some((jac_nz, hes_nz)))
     }
 
     /// Probe points for the structure of the point Hessians: the first, middle and last
@@ -156,43 +183,5 @@ impl<F: OcpFunctions> Transcription<F> {
             pattern.iter_mut().zip(p).for_each(|(a, b)| *a |= b);
         }
         tape::Directions::cover(nz, &pattern)
-    }
-
-    /// The dependence of the dynamics on the local variables, united over probe points
-    /// spread inside the bounds at the first, middle and last grid points (see
-    /// [`mark_dependence`]). Defect rows then carry only the columns their dynamics
-    /// touch: for the implicit multibody form `f = (q̇, q̈)` three or four per point
-    /// instead of every local variable, which keeps the KKT matrix sparse.
-    pub(super) fn probe_dynamics_pattern(&self) -> Vec<bool> {
-        let d = self.dims;
-        let nz = d.nz_point();
-        let bounds = self.local_bounds();
-        let mut nzd = vec![false; d.nx * nz];
-        let npts = self.grid.len();
-        if nz == 0 || d.nx == 0 {
-            return nzd;
-        }
-        let mut out = vec![false; d.no_point() * nz];
-        for (k, t) in [(0, 0.5), (npts / 2, 0.29), (npts - 1, 0.71)] {
-            let z: Vec<f64> = bounds
-                .iter()
-                .enumerate()
-                .map(|(a, b)| {
-                    // Different inputs at different fractions of their range.
-                    let t = (t + 0.137 * a as f64).fract();
-                    match (b.lower.is_finite(), b.upper.is_finite()) {
-                        (true, true) => b.lower + (b.upper - b.lower) * t,
-                        (true, false) => b.lower + t,
-                        (false, true) => b.upper - t,
-                        (false, false) => 2.0 * t - 1.0,
-                    }
-                })
-                .collect();
-            let mut point = self.point_fn(k);
-            point.parts = Parts::only(0);
-            mark_dependence(&point, &z, &mut out);
-        }
-        nzd.copy_from_slice(&out[..d.nx * nz]);
-        nzd
     }
 }
