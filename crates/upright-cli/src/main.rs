@@ -1,4 +1,7 @@
 //! `upright`: predict human movement by optimal control.
+//!
+//! The commands only: each parses its arguments and calls the crate that does the work.
+//! Must not know: formulation details (which pipeline a study takes is the study crate's).
 
 mod bench;
 mod bench_args;

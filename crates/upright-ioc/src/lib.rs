@@ -15,6 +15,8 @@
 //! - [`general`]: the seed's general case (eq. 5.4); [`study`]: its study file.
 //!
 //! Every run is reproducible for a seed: all random choices come from [`rng`].
+//!
+//! Must not know: biomechanics (the lower-level problem is a closure the caller supplies).
 #![warn(missing_docs)]
 
 pub mod acquisition;

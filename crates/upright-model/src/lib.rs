@@ -41,6 +41,8 @@
 //! assert!((id.generalized_forces[0] - 0.5 * 9.80665).abs() < 1e-12);
 //! # Ok::<(), upright_model::ModelError>(())
 //! ```
+//!
+//! Must not know: optimisation, studies.
 #![warn(missing_docs)]
 
 pub mod body;

@@ -1,6 +1,9 @@
 //! Python bindings of upright (the `upright._upright` extension; the `upright` package
 //! around it is in `python/upright/`): models with inverse dynamics and marker positions
 //! on numpy arrays, studies and predictions whose files are the command line's.
+//!
+//! Must not know: how a prediction is formulated or solved (it calls the study, model and
+//! lab crates as the command line does, with the same files).
 
 mod equilibrium;
 mod interrupt;

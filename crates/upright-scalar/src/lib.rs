@@ -5,6 +5,8 @@
 //! code in forward-mode dual numbers ([`num_dual`]), or on a recording scalar of its own that
 //! implements [`DualNum`] too, to obtain exact first and second derivatives. No derivative
 //! is ever written by hand.
+//!
+//! Must not know: anything else (no physics, no problems).
 #![warn(missing_docs)]
 
 pub use num_dual;

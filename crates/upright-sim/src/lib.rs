@@ -13,6 +13,8 @@
 //!   [`EquilibriumReport::table`], written as `equilibrium.json` and `.sto`).
 //!
 //! Units are SI throughout; angles are radians.
+//!
+//! Must not know: optimisation, studies.
 #![warn(missing_docs)]
 
 pub mod equilibrium;

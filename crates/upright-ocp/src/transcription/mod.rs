@@ -130,7 +130,7 @@ pub struct Transcription<F> {
     dynamics_pattern: Vec<bool>,
     /// With [`TranscriptionSettings::sparse_local_patterns`]: which entries of a point's
     /// Jacobian (`no × nz`) and Hessian (`nz × nz`) may be nonzero.
-    local_patterns: Option<(Vec<bool>, Vec<bool>)>,
+    local_patterns: Option<probe::LocalPatterns>,
 }
 
 impl<F: OcpFunctions> Transcription<F> {

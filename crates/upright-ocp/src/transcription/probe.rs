@@ -3,6 +3,10 @@
 
 use super::*;
 
+/// A point's Jacobian (`outputs × variables`) and Hessian (`variables × variables`)
+/// patterns, row-major.
+pub(super) type LocalPatterns = (Vec<bool>, Vec<bool>);
+
 impl<F: OcpFunctions> Transcription<F> {
     /// The bounds of a point's local variables, in their order: states, controls,
     /// parameters, then the free initial and final times.
@@ -70,10 +74,7 @@ impl<F: OcpFunctions> Transcription<F> {
     /// then carry only the columns their dynamics touch: for the implicit multibody form
     /// `f = (q̇, q̈)` three or four per point instead of every local variable, which keeps
     /// the KKT matrix sparse.
-    pub(super) fn probe_patterns(
-        &self,
-        hessians: bool,
-    ) -> (Vec<bool>, Option<(Vec<bool>, Vec<bool>)>) {
+    pub(super) fn probe_patterns(&self, hessians: bool) -> (Vec<bool>, Option<LocalPatterns>) {
         let d = self.dims;
         let (nz, no) = (d.nz_point(), d.no_point());
         let mut jac_nz = vec![false; no * nz];
