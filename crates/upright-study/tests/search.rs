@@ -6,17 +6,23 @@ use upright_study::prepare::{prepare, prepare_reusing};
 use upright_study::search::search;
 use upright_study::study::{Strategy, Study};
 
-#[test]
-fn a_search_does_not_depend_on_its_threads() {
+/// The nominal study on 10 intervals searched from two starts (the via guess and a
+/// perturbation), solves cut at 150 iterations: determinism is the point, not convergence.
+fn two_starts_on_ten_intervals(coarse_first: bool) -> Study {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../studies/sts_amputee_left.toml");
     let mut study = Study::read(&path).unwrap();
     study.mesh.as_mut().unwrap().intervals = 10;
     study.search.starts = 2;
     study.search.strategies = vec![Strategy::Via];
-    study.search.coarse_first = false;
-    // Determinism is the point, not convergence: keep the solves short.
+    study.search.coarse_first = coarse_first;
     study.solver.max_iterations = 150;
+    study
+}
+
+#[test]
+fn a_search_does_not_depend_on_its_threads() {
+    let study = two_starts_on_ten_intervals(false);
     let p = prepare(&study, &[]).unwrap();
     let (a, sa) = search(&p, 1, &|_, _, _| {}, &|_, _, _| {}).unwrap();
     let (b, sb) = search(&p, 2, &|_, _, _| {}, &|_, _, _| {}).unwrap();
@@ -185,14 +191,7 @@ fn a_problem_reusing_found_postures_equals_one_set_up_from_scratch() {
 /// starts never reach changes nothing, to the bit.
 #[test]
 fn a_start_past_its_iteration_budget_is_given_up_the_same_way_on_any_threads() {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../studies/sts_amputee_left.toml");
-    let mut study = Study::read(&path).unwrap();
-    study.mesh.as_mut().unwrap().intervals = 10;
-    study.search.starts = 2;
-    study.search.strategies = vec![Strategy::Via];
-    study.search.coarse_first = true;
-    study.solver.max_iterations = 150;
+    let mut study = two_starts_on_ten_intervals(true);
     let key = |s: &upright_study::output::SearchSummary| {
         s.starts
             .iter()
