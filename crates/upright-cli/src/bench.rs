@@ -104,6 +104,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
         Suite::Ocp => Ok(run_ocp(args)?),
         Suite::Sts => crate::bench_sts::run(args),
         Suite::Squat => crate::bench_squat::run(args),
+        Suite::Kkt => crate::bench_kkt::run(args),
     }
 }
 

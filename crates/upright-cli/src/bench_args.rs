@@ -14,6 +14,9 @@ pub enum Suite {
     Sts,
     /// The muscle-driven squat-to-stand (Moco's example problem) at 25 and 50 intervals.
     Squat,
+    /// Factorise the KKT matrices in `--dir` (written by `upright predict --kkt-dump`)
+    /// with each candidate linear solver and ordering.
+    Kkt,
 }
 
 /// Arguments of `upright bench`.
@@ -38,4 +41,7 @@ pub struct BenchArgs {
     /// `sts`: skip the sweep; `squat`: skip the compliant variant.
     #[arg(long)]
     pub no_sweep: bool,
+    /// `kkt`: the folder of KKT matrices.
+    #[arg(long)]
+    pub dir: Option<std::path::PathBuf>,
 }

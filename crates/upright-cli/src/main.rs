@@ -4,6 +4,7 @@
 //! Must not know: formulation details (which pipeline a study takes is the study crate's).
 
 mod bench;
+mod bench_kkt;
 mod bench_args;
 mod bench_squat;
 mod bench_sts;

@@ -40,6 +40,13 @@ pub struct PredictArgs {
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
+    /// Write the KKT matrices of the solve (on the study's mesh) into this folder as
+    /// Matrix Market files, for `upright bench kkt` (ripopt backend; one start only).
+    #[arg(long)]
+    pub kkt_dump: Option<PathBuf>,
+    /// The iterations whose KKT matrices `--kkt-dump` writes, comma-separated.
+    #[arg(long, default_value = "1,10,30", value_delimiter = ',')]
+    pub kkt_iterations: Vec<usize>,
 }
 
 /// Parses `a=1,b=2` into (name, value) pairs.
@@ -170,6 +177,21 @@ pub fn run(args: &PredictArgs) -> Result<ExitCode, CliError> {
                 args.study.display()
             )
         })?;
+    if let Some(dir) = &args.kkt_dump {
+        if study.search.starts > 1 {
+            return Err(format!(
+                "{}: --kkt-dump writes one solve's matrices; the study searches from {} starts \
+                 (set [search] starts = 1)",
+                args.study.display(),
+                study.search.starts
+            )
+            .into());
+        }
+        study.solver.kkt_dump = Some(upright_ocp::kkt::KktDump {
+            dir: dir.clone(),
+            iterations: args.kkt_iterations.clone(),
+        });
+    }
     let set = parse_set(&args.set)?;
     let begin = Instant::now();
     let prepared = prepare(&study, &set)?;

@@ -22,6 +22,7 @@ mod error;
 mod functions;
 mod grid;
 mod hessian_plan;
+pub mod kkt;
 mod local;
 mod nlp;
 mod nlp_impl;

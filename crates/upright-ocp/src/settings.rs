@@ -264,6 +264,10 @@ pub struct SolverSettings {
     /// Adaptive barrier-parameter update (IPOPT's `mu_strategy adaptive`) instead of the
     /// monotone one (both backends' default).
     pub adaptive_barrier: bool,
+    /// Write the KKT matrices of chosen iterations (ripopt backend only; see
+    /// [`crate::kkt`]).
+    #[serde(default)]
+    pub kkt_dump: Option<crate::kkt::KktDump>,
 }
 
 impl Default for SolverSettings {
@@ -279,6 +283,7 @@ impl Default for SolverSettings {
             infeasibility_threshold: 1e-4,
             least_squares_multipliers: false,
             adaptive_barrier: false,
+            kkt_dump: None,
         }
     }
 }
@@ -301,6 +306,13 @@ impl SolverSettings {
         pos("constraint_tolerance", self.constraint_tolerance)?;
         pos("max_wall_seconds", self.max_wall_seconds)?;
         pos("infeasibility_threshold", self.infeasibility_threshold)?;
+        if self.kkt_dump.as_ref().is_some_and(|d| d.iterations.is_empty()) {
+            return Err(OcpError::InvalidSetting {
+                name: "kkt_dump.iterations",
+                value: "[]".into(),
+                accepted: "at least one iteration to write",
+            });
+        }
         if self.max_iterations == 0 {
             return Err(OcpError::InvalidSetting {
                 name: "max_iterations",

@@ -124,6 +124,8 @@ fn coarse_problem(prepared: &Prepared) -> Result<Prepared, String> {
         .as_mut()
         .ok_or("search.coarse_first needs a [mesh] section")?;
     mesh.intervals = (mesh.intervals / 2).max(5);
+    // KKT matrices are written for the study's own mesh only.
+    study.solver.kkt_dump = None;
     let mut coarse = prepare_reusing(&study, prepared)?;
     coarse.settings.max_iterations = coarse.settings.max_iterations.min(COARSE_MAX_ITERATIONS);
     Ok(coarse)

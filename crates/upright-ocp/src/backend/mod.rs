@@ -36,6 +36,13 @@ pub fn solve_nlp(
         go && !crate::stop::stop_requested()
     };
     let progress: Option<Progress<'_>> = Some(&mut checked);
+    if settings.backend == Backend::Ipopt && settings.kkt_dump.is_some() {
+        return Err(OcpError::InvalidSetting {
+            name: "kkt_dump",
+            value: "set, with backend ipopt".into(),
+            accepted: "the ripopt backend (IPOPT 3.11 shows no iterate to its callback)",
+        });
+    }
     match settings.backend {
         Backend::Ripopt => Ok(ripopt_backend::solve(nlp, start, settings, progress)),
         #[cfg(feature = "ipopt")]

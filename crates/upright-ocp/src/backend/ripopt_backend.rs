@@ -2,6 +2,7 @@
 
 use super::Progress;
 use crate::nlp::{BackendStop, Iteration, Multipliers, Nlp, NlpOutcome, NlpStart};
+use crate::kkt::{self, KktDump};
 use crate::settings::{HessianMode, SolverSettings};
 use std::os::raw::{c_double, c_int, c_void};
 use std::time::Instant;
@@ -112,6 +113,77 @@ unsafe extern "C" fn trampoline(
     c_int::from(progress(&it))
 }
 
+/// Writes the KKT matrices of the requested main-loop iterations (`crate::kkt`), from
+/// the iterate ripopt shows its callback. A restoration phase's iterate has more
+/// variables than the NLP and is passed over.
+struct Dumper<'a> {
+    nlp: &'a dyn Nlp,
+    dump: &'a KktDump,
+    written: Vec<usize>,
+    failed: Vec<String>,
+}
+
+impl<'a> Dumper<'a> {
+    fn new(nlp: &'a dyn Nlp, dump: &'a KktDump) -> Self {
+        Self {
+            nlp,
+            dump,
+            written: Vec::new(),
+            failed: Vec::new(),
+        }
+    }
+
+    fn at(&mut self, iteration: usize) {
+        if !self.dump.iterations.contains(&iteration) || self.written.contains(&iteration) {
+            return;
+        }
+        let n = self.nlp.num_variables();
+        let iterate = ripopt::intermediate::with_current_iterate(|s| {
+            (s.x.len() == n).then(|| {
+                (s.x.clone(), s.lambda.clone(), s.z_l.clone(), s.z_u.clone())
+            })
+        })
+        .flatten();
+        let Some((x, lambda, z_l, z_u)) = iterate else {
+            return;
+        };
+        match kkt::assemble(self.nlp, &x, &lambda, &z_l, &z_u) {
+            Some(k) => match kkt::write_matrix_market(&k, &self.dump.dir, iteration) {
+                Ok(_) => self.written.push(iteration),
+                Err(e) => self.failed.push(e),
+            },
+            None => self.failed.push(format!(
+                "iteration {iteration}: a derivative is not finite at the iterate"
+            )),
+        }
+    }
+
+    /// Says on stderr what was written and what was not.
+    fn report(&self) {
+        let missing: Vec<String> = self
+            .dump
+            .iterations
+            .iter()
+            .filter(|i| !self.written.contains(i))
+            .map(|i| i.to_string())
+            .collect();
+        eprintln!(
+            "KKT matrices of iterations {:?} written to {}{}{}",
+            self.written,
+            self.dump.dir.display(),
+            if missing.is_empty() {
+                String::new()
+            } else {
+                format!("; not written: iterations {}", missing.join(", "))
+            },
+            self.failed
+                .iter()
+                .map(|e| format!("; failed: {e}"))
+                .collect::<String>()
+        );
+    }
+}
+
 fn stop_of(s: ripopt::SolveStatus) -> BackendStop {
     use ripopt::SolveStatus as R;
     match s {
@@ -153,6 +225,18 @@ pub(super) fn solve(
     };
     let adapter = Adapter { nlp, start };
     let begin = Instant::now();
+    let mut dumper = settings.kkt_dump.as_ref().map(|d| Dumper::new(nlp, d));
+    let mut dumping;
+    let progress: Option<Progress<'_>> = match (progress, dumper.as_mut()) {
+        (Some(p), Some(d)) => {
+            dumping = move |it: &Iteration| {
+                d.at(it.iteration);
+                p(it)
+            };
+            Some(&mut dumping)
+        }
+        (p, _) => p,
+    };
     let result = match progress {
         Some(mut p) => {
             let user: *mut Progress<'_> = &mut p;
@@ -167,6 +251,9 @@ pub(super) fn solve(
         None => ripopt::solve(&adapter, &options),
     };
     let wall_seconds = begin.elapsed().as_secs_f64();
+    if let Some(d) = dumper {
+        d.report();
+    }
     NlpOutcome {
         objective: result.objective,
         multipliers: Multipliers {

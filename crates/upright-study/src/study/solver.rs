@@ -28,6 +28,10 @@ pub struct SolverSpec {
     /// Adaptive barrier update instead of the monotone one (default false).
     #[serde(default)]
     pub adaptive_barrier: bool,
+    /// Write the KKT matrices of these iterations of the study's solve (ripopt; see
+    /// `upright_ocp::kkt`). Set by `upright predict --kkt-dump`, not by study files.
+    #[serde(skip)]
+    pub kkt_dump: Option<upright_ocp::kkt::KktDump>,
 }
 
 impl Default for SolverSpec {
@@ -40,6 +44,7 @@ impl Default for SolverSpec {
             max_seconds: default_seconds(),
             hessian: HessianMode::default(),
             adaptive_barrier: false,
+            kkt_dump: None,
         }
     }
 }
@@ -65,6 +70,7 @@ impl SolverSpec {
             max_wall_seconds: self.max_seconds,
             hessian: self.hessian,
             adaptive_barrier: self.adaptive_barrier,
+            kkt_dump: self.kkt_dump.clone(),
             ..Default::default()
         }
     }
