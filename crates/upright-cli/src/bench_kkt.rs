@@ -37,14 +37,22 @@ struct Lower {
 fn read_mtx(path: &Path) -> Result<Lower, String> {
     let file = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.starts_with('%'));
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.starts_with('%'));
     let (_, size) = lines.next().ok_or(format!("{file}: no size line"))?;
     let dims: Vec<usize> = size
         .split_whitespace()
-        .map(|t| t.parse().map_err(|_| format!("{file}: size line `{size}`: not three counts")))
+        .map(|t| {
+            t.parse()
+                .map_err(|_| format!("{file}: size line `{size}`: not three counts"))
+        })
         .collect::<Result<_, _>>()?;
     let [n, n2, nnz] = dims[..] else {
-        return Err(format!("{file}: size line `{size}`: expected `rows columns entries`"));
+        return Err(format!(
+            "{file}: size line `{size}`: expected `rows columns entries`"
+        ));
     };
     if n != n2 {
         return Err(format!("{file}: a {n} x {n2} matrix is not square"));
@@ -56,7 +64,12 @@ fn read_mtx(path: &Path) -> Result<Lower, String> {
         vals: Vec::with_capacity(nnz),
     };
     for (k, l) in lines {
-        let bad = || format!("{file}:{}: `{l}`: expected `row column value` inside 1..={n}", k + 1);
+        let bad = || {
+            format!(
+                "{file}:{}: `{l}`: expected `row column value` inside 1..={n}",
+                k + 1
+            )
+        };
         let f: Vec<&str> = l.split_whitespace().collect();
         let [r, c, v] = f[..] else { return Err(bad()) };
         let (r, c): (usize, usize) = (r.parse().map_err(|_| bad())?, c.parse().map_err(|_| bad())?);
@@ -70,7 +83,10 @@ fn read_mtx(path: &Path) -> Result<Lower, String> {
         m.vals.push(v);
     }
     if m.vals.len() != nnz {
-        return Err(format!("{file}: {} entries, the size line says {nnz}", m.vals.len()));
+        return Err(format!(
+            "{file}: {} entries, the size line says {nnz}",
+            m.vals.len()
+        ));
     }
     Ok(m)
 }
@@ -112,7 +128,8 @@ struct Measured {
 /// feral with ripopt's numeric settings (`FeralLdl::new` in ripopt 0.8.2: zero pivots
 /// accepted, no scaling, zero tolerances 1e-10 and 1e-20), on one thread.
 fn feral(m: &Lower, method: Option<OrderingMethod>, repeats: u32) -> Result<Measured, String> {
-    let csc = CscMatrix::from_triplets(m.n, &m.rows, &m.cols, &m.vals).map_err(|e| e.to_string())?;
+    let csc =
+        CscMatrix::from_triplets(m.n, &m.rows, &m.cols, &m.vals).map_err(|e| e.to_string())?;
     let mut params = NumericParams::default();
     params.bk.on_zero_pivot = ZeroPivotAction::ForceAccept;
     params.scaling = ScalingStrategy::Identity;
@@ -141,7 +158,10 @@ fn feral(m: &Lower, method: Option<OrderingMethod>, repeats: u32) -> Result<Meas
         analysis_ms,
         factor_ms: median(&mut times),
         factor_nnz: factors.factor_nnz(),
-        inertia: format!("{}+ {}- {}0", inertia.positive, inertia.negative, inertia.zero),
+        inertia: format!(
+            "{}+ {}- {}0",
+            inertia.positive, inertia.negative, inertia.zero
+        ),
     })
 }
 
@@ -149,7 +169,8 @@ fn feral(m: &Lower, method: Option<OrderingMethod>, repeats: u32) -> Result<Meas
 /// with `order` (`None`: faer's AMD), on one thread. faer returns no inertia.
 fn faer_bk(m: &Lower, order: Option<&[usize]>, repeats: u32) -> Result<Measured, String> {
     // faer wants sorted CSC columns: build them through feral's triplet assembly.
-    let csc = CscMatrix::from_triplets(m.n, &m.rows, &m.cols, &m.vals).map_err(|e| e.to_string())?;
+    let csc =
+        CscMatrix::from_triplets(m.n, &m.rows, &m.cols, &m.vals).map_err(|e| e.to_string())?;
     let a_sym = SymbolicSparseColMatRef::new_checked(m.n, m.n, &csc.col_ptr, None, &csc.row_idx);
     let a = SparseColMatRef::<usize, f64>::new(a_sym, &csc.values);
     let (fwd, inv): (Vec<usize>, Vec<usize>) = match order {
@@ -163,7 +184,7 @@ fn faer_bk(m: &Lower, order: Option<&[usize]>, repeats: u32) -> Result<Measured,
         None => (Vec::new(), Vec::new()),
     };
     let ordering = match order {
-        Some(_) => SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&fwd, &inv)),
+        Some(_) => SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(&fwd, &inv, m.n)),
         None => SymmetricOrdering::Amd,
     };
     let t = Instant::now();
@@ -234,7 +255,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
         .collect();
     files.sort();
     if files.is_empty() {
-        return Err(format!("{}: no .mtx files (write them with upright predict --kkt-dump)", dir.display()).into());
+        return Err(format!(
+            "{}: no .mtx files (write them with upright predict --kkt-dump)",
+            dir.display()
+        )
+        .into());
     }
     println!(
         "| matrix | order | entries | solver, ordering | analysis ms | factorisation ms (median of {}) | factor entries | inertia |",
@@ -244,14 +269,28 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
     for f in &files {
         let m = read_mtx(f)?;
         let order = stage_order(&m, variables(f)?);
-        let name = f.file_name().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+        let name = f
+            .file_name()
+            .map_or(String::new(), |s| s.to_string_lossy().into_owned());
         let candidates: Vec<(&str, Result<Measured, String>)> = vec![
             ("feral, ripopt's default", feral(&m, None, args.repeats)),
-            ("feral, AMD", feral(&m, Some(OrderingMethod::Amd), args.repeats)),
-            ("feral, AMF", feral(&m, Some(OrderingMethod::Amf), args.repeats)),
-            ("feral, METIS", feral(&m, Some(OrderingMethod::MetisND), args.repeats)),
+            (
+                "feral, AMD",
+                feral(&m, Some(OrderingMethod::Amd), args.repeats),
+            ),
+            (
+                "feral, AMF",
+                feral(&m, Some(OrderingMethod::Amf), args.repeats),
+            ),
+            (
+                "feral, METIS",
+                feral(&m, Some(OrderingMethod::MetisND), args.repeats),
+            ),
             ("faer BK, AMD", faer_bk(&m, None, args.repeats)),
-            ("faer BK, time stages", faer_bk(&m, Some(&order), args.repeats)),
+            (
+                "faer BK, time stages",
+                faer_bk(&m, Some(&order), args.repeats),
+            ),
         ];
         for (label, r) in candidates {
             match r {
@@ -264,7 +303,11 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
                     x.factor_nnz,
                     x.inertia
                 ),
-                Err(e) => println!("| {name} | {} | {} | {label} | failed: {e} | | | |", m.n, m.vals.len()),
+                Err(e) => println!(
+                    "| {name} | {} | {} | {label} | failed: {e} | | | |",
+                    m.n,
+                    m.vals.len()
+                ),
             }
         }
     }

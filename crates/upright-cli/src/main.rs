@@ -4,8 +4,8 @@
 //! Must not know: formulation details (which pipeline a study takes is the study crate's).
 
 mod bench;
-mod bench_kkt;
 mod bench_args;
+mod bench_kkt;
 mod bench_squat;
 mod bench_sts;
 mod bench_study;

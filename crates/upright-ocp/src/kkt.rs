@@ -10,11 +10,13 @@
 //! [ Jd        −I    0     0   ]
 //! ```
 //!
-//! without any inertia perturbation (δ = 0, the first matrix each iteration tries). Fixed
+//! in the scaled problem the solver works on ([`Scaling`]: ripopt's gradient-based
+//! scaling, reproduced and checked against its iterate by the backend), without any
+//! inertia perturbation (δ = 0, the first matrix each iteration tries). Fixed
 //! variables (x_l = x_u) are left out, as the solvers leave them out. The solver's own
 //! slacks and their multipliers are not exposed, so `s` is `g(x)` moved inside its bounds
 //! and `v` is `|λ|` on the side of the nearer bound (at least 1e-8 on each side): the
-//! structure is exactly the solver's, the values those of its iterate up to its scaling.
+//! structure is exactly the solver's, the values its iterate's but for the slacks.
 //! Rows and columns come in the NLP's order (variables, then slacks, then constraints).
 //!
 //! [`write_matrix_market`] writes the lower triangle in Matrix Market's coordinate format
@@ -61,14 +63,48 @@ pub struct KktBlocks {
 /// Smallest slack multiplier and distance to a bound used in `Σ`.
 const FLOOR: f64 = 1e-8;
 
-/// The primal-dual matrix of `nlp` at primal `x`, constraint multipliers `lambda` and bound
-/// multipliers `z_l`, `z_u` (see the module's text); `None` when a derivative is not
-/// finite there or a vector has the wrong length.
-pub fn assemble(nlp: &dyn Nlp, x: &[f64], lambda: &[f64], z_l: &[f64], z_u: &[f64]) -> Option<Kkt> {
+/// The scaling a solver applies to the NLP: the objective times `objective`, constraint
+/// row `r` times `rows[r]` (IPOPT's and ripopt's gradient-based scaling). The matrix is
+/// then the scaled problem's, the one the solver factorises, and the multipliers given to
+/// [`assemble`] are the scaled problem's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scaling {
+    /// Factor of the objective.
+    pub objective: f64,
+    /// Factor of each constraint row.
+    pub rows: Vec<f64>,
+}
+
+impl Scaling {
+    /// No scaling of a problem with `m` constraints.
+    pub fn none(m: usize) -> Self {
+        Self {
+            objective: 1.0,
+            rows: vec![1.0; m],
+        }
+    }
+}
+
+/// The primal-dual matrix of `nlp` scaled by `scaling`, at primal `x`, the scaled
+/// problem's constraint multipliers `lambda` and bound multipliers `z_l`, `z_u` (see the
+/// module's text); `None` when a derivative is not finite there or a vector has the wrong
+/// length.
+pub fn assemble(
+    nlp: &dyn Nlp,
+    x: &[f64],
+    lambda: &[f64],
+    z_l: &[f64],
+    z_u: &[f64],
+    scaling: &Scaling,
+) -> Option<Kkt> {
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     if x.len() != n || lambda.len() != m || z_l.len() != n || z_u.len() != n {
         return None;
     }
+    if scaling.rows.len() != m {
+        return None;
+    }
+    let sr = &scaling.rows;
     let (mut xl, mut xu) = (vec![0.0; n], vec![0.0; n]);
     nlp.variable_bounds(&mut xl, &mut xu);
     let (mut gl, mut gu) = (vec![0.0; m], vec![0.0; m]);
@@ -76,6 +112,10 @@ pub fn assemble(nlp: &dyn Nlp, x: &[f64], lambda: &[f64], z_l: &[f64], z_u: &[f6
     let mut g = vec![0.0; m];
     if !nlp.constraints(x, &mut g) {
         return None;
+    }
+    // The scaled rows: values and bounds times their factors.
+    for r in 0..m {
+        (g[r], gl[r], gu[r]) = (g[r] * sr[r], gl[r] * sr[r], gu[r] * sr[r]);
     }
     // Free variables keep their order; fixed ones have no row.
     let mut column = vec![usize::MAX; n];
@@ -105,7 +145,11 @@ pub fn assemble(nlp: &dyn Nlp, x: &[f64], lambda: &[f64], z_l: &[f64], z_u: &[f6
     };
     let (hr, hc) = nlp.hessian_structure();
     let mut hv = vec![0.0; hr.len()];
-    if !nlp.hessian_values(x, 1.0, lambda, &mut hv) || hv.iter().any(|v| !v.is_finite()) {
+    // ∇²(s_f f + Σ λ_r s_r g_r): the NLP's Hessian with the scaled problem's weights.
+    let weights: Vec<f64> = lambda.iter().zip(sr).map(|(l, s)| l * s).collect();
+    if !nlp.hessian_values(x, scaling.objective, &weights, &mut hv)
+        || hv.iter().any(|v| !v.is_finite())
+    {
         return None;
     }
     for ((&r, &c), &v) in hr.iter().zip(hc).zip(&hv) {
@@ -154,7 +198,7 @@ pub fn assemble(nlp: &dyn Nlp, x: &[f64], lambda: &[f64], z_l: &[f64], z_u: &[f6
     }
     for ((&r, &c), &v) in jr.iter().zip(jc).zip(&jv) {
         if column[c] != usize::MAX {
-            add(row_of[r], column[c], v);
+            add(row_of[r], column[c], v * sr[r]);
         }
     }
     if sum.values().any(|v| !v.is_finite()) {
@@ -269,7 +313,16 @@ mod tests {
     #[test]
     fn blocks_as_ipopt_forms_them() {
         let x = [0.5, 0.25, 1.0];
-        let kkt = assemble(&Small, &x, &[0.3, -0.7], &[2.0, 0.0, 0.0], &[0.0, 5.0, 0.0]).unwrap();
+        let none = Scaling::none(2);
+        let kkt = assemble(
+            &Small,
+            &x,
+            &[0.3, -0.7],
+            &[2.0, 0.0, 0.0],
+            &[0.0, 5.0, 0.0],
+            &none,
+        )
+        .unwrap();
         // Free x0, x1; one slack; the equality row; the inequality row.
         assert_eq!(kkt.order, 5);
         assert_eq!(
@@ -301,14 +354,48 @@ mod tests {
         assert_eq!((at(3, 0), at(3, 1)), (Some(1.0), Some(1.0)));
         assert_eq!((at(4, 0), at(4, 1)), (Some(0.25), Some(0.5)));
         assert_eq!((at(3, 3), at(4, 4)), (Some(0.0), Some(0.0)));
-        assert!(kkt.entries.windows(2).all(|w| (w[0].1, w[0].0) < (w[1].1, w[1].0)));
-        assert!(assemble(&Small, &x, &[0.3], &[0.0; 3], &[0.0; 3]).is_none());
+        assert!(kkt
+            .entries
+            .windows(2)
+            .all(|w| (w[0].1, w[0].0) < (w[1].1, w[1].0)));
+        assert!(assemble(&Small, &x, &[0.3], &[0.0; 3], &[0.0; 3], &none).is_none());
+        // Scaled: the objective by 0.5, the inequality row by 0.1.
+        let scaled = Scaling {
+            objective: 0.5,
+            rows: vec![1.0, 0.1],
+        };
+        let k = assemble(
+            &Small,
+            &x,
+            &[0.3, -0.7],
+            &[2.0, 0.0, 0.0],
+            &[0.0, 5.0, 0.0],
+            &scaled,
+        )
+        .unwrap();
+        let at_k =
+            |r: usize, c: usize| k.entries.iter().find(|e| e.0 == r && e.1 == c).map(|e| e.2);
+        assert_eq!(at_k(0, 0), Some(0.5 * 2.0 + 2.0 / 0.5));
+        assert_eq!(at_k(1, 0), Some(-0.7 * 0.1), "λ₁ s₁ ∂²(x0 x1)");
+        assert_eq!((at_k(4, 0), at_k(4, 1)), (Some(0.025), Some(0.05)));
+        // The slack of the scaled row: 0.0125 from its lower bound 0, 0.1875 from 0.2.
+        let s = at_k(2, 2).unwrap();
+        assert!((s - (0.7 / 0.0125 + 1e-8 / 0.1875)).abs() < 1e-9, "{s}");
     }
 
     #[test]
     fn matrix_market_files() {
         let dir = std::env::temp_dir().join(format!("upright-kkt-{}", std::process::id()));
-        let kkt = assemble(&Small, &[0.5, 0.25, 1.0], &[0.0, 0.0], &[1.0; 3], &[1.0; 3]).unwrap();
+        let none = Scaling::none(2);
+        let kkt = assemble(
+            &Small,
+            &[0.5, 0.25, 1.0],
+            &[0.0, 0.0],
+            &[1.0; 3],
+            &[1.0; 3],
+            &none,
+        )
+        .unwrap();
         let path = write_matrix_market(&kkt, &dir, 7).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         let mut lines = text.lines();

@@ -306,7 +306,11 @@ impl SolverSettings {
         pos("constraint_tolerance", self.constraint_tolerance)?;
         pos("max_wall_seconds", self.max_wall_seconds)?;
         pos("infeasibility_threshold", self.infeasibility_threshold)?;
-        if self.kkt_dump.as_ref().is_some_and(|d| d.iterations.is_empty()) {
+        if self
+            .kkt_dump
+            .as_ref()
+            .is_some_and(|d| d.iterations.is_empty())
+        {
             return Err(OcpError::InvalidSetting {
                 name: "kkt_dump.iterations",
                 value: "[]".into(),

@@ -4,7 +4,7 @@
 
 use upright_ocp::kkt::KktDescription;
 use upright_ocp::problems::cart_pole;
-use upright_ocp::{Nlp, Ocp, SolverSettings, Transcription, TranscriptionSettings};
+use upright_ocp::{Nlp, Ocp, Scheme, SolverSettings, Transcription, TranscriptionSettings};
 
 #[test]
 fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
@@ -12,7 +12,7 @@ fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
     let fresh = || {
         Transcription::new(
             Ocp::new(cart_pole::spec(20.0), cart_pole::CartPole::default()).unwrap(),
-            TranscriptionSettings::default(),
+            TranscriptionSettings::new(Scheme::HermiteSimpson, 40),
         )
         .unwrap()
     };
@@ -30,7 +30,11 @@ fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
         ..Default::default()
     };
     let dumped = fresh().solve(&cart_pole::guess(), &dumping).unwrap();
-    assert!(plain.converged() && plain.iterations > 3, "{}", plain.status);
+    assert!(
+        plain.converged() && plain.iterations > 3,
+        "{}",
+        plain.status
+    );
     assert_eq!(dumped.iterations, plain.iterations);
     assert_eq!(dumped.objective.to_bits(), plain.objective.to_bits());
 
@@ -41,7 +45,12 @@ fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
     names.sort();
     assert_eq!(
         names,
-        ["kkt_0001.json", "kkt_0001.mtx", "kkt_0003.json", "kkt_0003.mtx"]
+        [
+            "kkt_0001.json",
+            "kkt_0001.mtx",
+            "kkt_0003.json",
+            "kkt_0003.mtx"
+        ]
     );
     // The system's order: free variables, one slack per inequality row, every row.
     let (n, m) = (t.num_variables(), t.num_constraints());
@@ -52,8 +61,7 @@ fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
     let free = xl.iter().zip(&xu).filter(|(l, u)| l != u).count();
     let slacks = gl.iter().zip(&gu).filter(|(l, u)| l != u).count();
     let d: KktDescription =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("kkt_0003.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.join("kkt_0003.json")).unwrap()).unwrap();
     assert_eq!(d.iteration, 3);
     assert_eq!(d.order, free + slacks + m);
     assert_eq!(

@@ -3,6 +3,7 @@
 #[cfg(feature = "ipopt")]
 mod ipopt;
 mod ripopt_backend;
+mod ripopt_kkt;
 
 use crate::error::OcpError;
 use crate::nlp::{Iteration, Nlp, NlpOutcome, NlpStart};

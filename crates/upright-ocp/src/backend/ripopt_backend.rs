@@ -1,8 +1,8 @@
 //! The default backend: the pure-Rust interior-point solver `ripopt`.
 
+use super::ripopt_kkt::Dumper;
 use super::Progress;
 use crate::nlp::{BackendStop, Iteration, Multipliers, Nlp, NlpOutcome, NlpStart};
-use crate::kkt::{self, KktDump};
 use crate::settings::{HessianMode, SolverSettings};
 use std::os::raw::{c_double, c_int, c_void};
 use std::time::Instant;
@@ -113,77 +113,6 @@ unsafe extern "C" fn trampoline(
     c_int::from(progress(&it))
 }
 
-/// Writes the KKT matrices of the requested main-loop iterations (`crate::kkt`), from
-/// the iterate ripopt shows its callback. A restoration phase's iterate has more
-/// variables than the NLP and is passed over.
-struct Dumper<'a> {
-    nlp: &'a dyn Nlp,
-    dump: &'a KktDump,
-    written: Vec<usize>,
-    failed: Vec<String>,
-}
-
-impl<'a> Dumper<'a> {
-    fn new(nlp: &'a dyn Nlp, dump: &'a KktDump) -> Self {
-        Self {
-            nlp,
-            dump,
-            written: Vec::new(),
-            failed: Vec::new(),
-        }
-    }
-
-    fn at(&mut self, iteration: usize) {
-        if !self.dump.iterations.contains(&iteration) || self.written.contains(&iteration) {
-            return;
-        }
-        let n = self.nlp.num_variables();
-        let iterate = ripopt::intermediate::with_current_iterate(|s| {
-            (s.x.len() == n).then(|| {
-                (s.x.clone(), s.lambda.clone(), s.z_l.clone(), s.z_u.clone())
-            })
-        })
-        .flatten();
-        let Some((x, lambda, z_l, z_u)) = iterate else {
-            return;
-        };
-        match kkt::assemble(self.nlp, &x, &lambda, &z_l, &z_u) {
-            Some(k) => match kkt::write_matrix_market(&k, &self.dump.dir, iteration) {
-                Ok(_) => self.written.push(iteration),
-                Err(e) => self.failed.push(e),
-            },
-            None => self.failed.push(format!(
-                "iteration {iteration}: a derivative is not finite at the iterate"
-            )),
-        }
-    }
-
-    /// Says on stderr what was written and what was not.
-    fn report(&self) {
-        let missing: Vec<String> = self
-            .dump
-            .iterations
-            .iter()
-            .filter(|i| !self.written.contains(i))
-            .map(|i| i.to_string())
-            .collect();
-        eprintln!(
-            "KKT matrices of iterations {:?} written to {}{}{}",
-            self.written,
-            self.dump.dir.display(),
-            if missing.is_empty() {
-                String::new()
-            } else {
-                format!("; not written: iterations {}", missing.join(", "))
-            },
-            self.failed
-                .iter()
-                .map(|e| format!("; failed: {e}"))
-                .collect::<String>()
-        );
-    }
-}
-
 fn stop_of(s: ripopt::SolveStatus) -> BackendStop {
     use ripopt::SolveStatus as R;
     match s {
@@ -201,6 +130,27 @@ fn stop_of(s: ripopt::SolveStatus) -> BackendStop {
         | R::DivergingIterates
         | R::RestorationFailed
         | R::InternalError => BackendStop::NumericalError,
+    }
+}
+
+/// One ripopt solve, its iterations reported to `progress`.
+fn run(
+    adapter: &Adapter<'_>,
+    options: &ripopt::SolverOptions,
+    progress: Option<Progress<'_>>,
+) -> ripopt::SolveResult {
+    match progress {
+        Some(mut p) => {
+            let user: *mut Progress<'_> = &mut p;
+            ripopt::intermediate::set_intermediate_callback(Some((
+                trampoline,
+                user as *mut c_void,
+            )));
+            let r = ripopt::solve(adapter, options);
+            ripopt::intermediate::set_intermediate_callback(None);
+            r
+        }
+        None => ripopt::solve(adapter, options),
     }
 }
 
@@ -225,30 +175,19 @@ pub(super) fn solve(
     };
     let adapter = Adapter { nlp, start };
     let begin = Instant::now();
-    let mut dumper = settings.kkt_dump.as_ref().map(|d| Dumper::new(nlp, d));
-    let mut dumping;
-    let progress: Option<Progress<'_>> = match (progress, dumper.as_mut()) {
+    let mut dumper = settings
+        .kkt_dump
+        .as_ref()
+        .map(|d| Dumper::new(nlp, d, &start.x));
+    let result = match (progress, dumper.as_mut()) {
         (Some(p), Some(d)) => {
-            dumping = move |it: &Iteration| {
+            let mut both = |it: &Iteration| {
                 d.at(it.iteration);
                 p(it)
             };
-            Some(&mut dumping)
+            run(&adapter, &options, Some(&mut both))
         }
-        (p, _) => p,
-    };
-    let result = match progress {
-        Some(mut p) => {
-            let user: *mut Progress<'_> = &mut p;
-            ripopt::intermediate::set_intermediate_callback(Some((
-                trampoline,
-                user as *mut c_void,
-            )));
-            let r = ripopt::solve(&adapter, &options);
-            ripopt::intermediate::set_intermediate_callback(None);
-            r
-        }
-        None => ripopt::solve(&adapter, &options),
+        (p, _) => run(&adapter, &options, p),
     };
     let wall_seconds = begin.elapsed().as_secs_f64();
     if let Some(d) = dumper {
