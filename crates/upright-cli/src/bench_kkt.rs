@@ -2,8 +2,12 @@
 //! with each candidate linear solver and ordering, so the choice is made from numbers
 //! (issue 19): feral as ripopt configures it (its default ordering, then AMD, AMF and
 //! METIS nested dissection), and faer's supernodal Bunch-Kaufman LDLᵀ (pivoting inside
-//! supernodes only) with AMD and with the natural time-stage order, in which every
-//! constraint row follows the last variable it touches. Every candidate runs serially
+//! supernodes only, forced supernodal; a non-finite factor is reported as a failure) with
+//! AMD and with the natural time-stage order, in which every constraint row follows the
+//! last variable it touches (a problem with parameters or a free time, whose columns come
+//! after the grid's, puts the rows touching them last). Factor entries are each library's
+//! own count: feral's the lower triangle, faer's whole supernode blocks, so they are not
+//! comparable between the two. Every candidate runs serially
 //! (feral's serial multifrontal driver, faer without parallelism).
 
 use crate::bench_args::BenchArgs;
@@ -37,6 +41,15 @@ struct Lower {
 fn read_mtx(path: &Path) -> Result<Lower, String> {
     let file = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
+    let banner = text.lines().next().unwrap_or("");
+    if !banner
+        .to_ascii_lowercase()
+        .starts_with("%%matrixmarket matrix coordinate real symmetric")
+    {
+        return Err(format!(
+            "{file}: first line `{banner}`: expected `%%MatrixMarket matrix coordinate real symmetric`"
+        ));
+    }
     let mut lines = text
         .lines()
         .enumerate()
@@ -154,13 +167,18 @@ fn feral(m: &Lower, method: Option<OrderingMethod>, repeats: u32) -> Result<Meas
         last = Some(r);
     }
     let (factors, inertia) = last.ok_or("no repeat")?;
+    let b = multiply(m, &vec![1.0; m.n]);
+    let x = feral::numeric::solve::solve_sparse(&factors, &b).map_err(|e| e.to_string())?;
     Ok(Measured {
         analysis_ms,
         factor_ms: median(&mut times),
         factor_nnz: factors.factor_nnz(),
         inertia: format!(
-            "{}+ {}- {}0",
-            inertia.positive, inertia.negative, inertia.zero
+            "{}+ {}- {}0 (backward error {:.1e})",
+            inertia.positive,
+            inertia.negative,
+            inertia.zero,
+            backward_error(m, &x, &b)
         ),
     })
 }
@@ -188,13 +206,14 @@ fn faer_bk(m: &Lower, order: Option<&[usize]>, repeats: u32) -> Result<Measured,
         None => SymmetricOrdering::Amd,
     };
     let t = Instant::now();
-    let symbolic = factorize_symbolic_cholesky(
-        a_sym,
-        Side::Lower,
-        ordering,
-        CholeskySymbolicParams::default(),
-    )
-    .map_err(|e| format!("{e:?}"))?;
+    // Supernodal always: faer's simplicial path is an LDLᵀ without any pivoting.
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold:
+            faer::sparse::linalg::SupernodalThreshold::FORCE_SUPERNODAL,
+        ..Default::default()
+    };
+    let symbolic = factorize_symbolic_cholesky(a_sym, Side::Lower, ordering, params)
+        .map_err(|e| format!("{e:?}"))?;
     let analysis_ms = t.elapsed().as_secs_f64() * 1e3;
     let req = symbolic
         .factorize_numeric_intranode_bunch_kaufman_req::<f64>(false, Parallelism::None)
@@ -219,12 +238,72 @@ fn faer_bk(m: &Lower, order: Option<&[usize]>, repeats: u32) -> Result<Measured,
         );
         times.push(t.elapsed().as_secs_f64() * 1e3);
     }
+    // No delayed pivots: a zero pivot shows as a non-finite factor, which is a failure.
+    if values.iter().chain(&subdiag).any(|v| !v.is_finite()) {
+        return Err("the factor has non-finite entries (a zero pivot faer cannot delay)".into());
+    }
+    // Accuracy: solve A x = A·1 and report the relative backward error.
+    let f = symbolic.factorize_numeric_intranode_bunch_kaufman::<f64>(
+        &mut values,
+        &mut subdiag,
+        &mut pf,
+        &mut pi,
+        a,
+        Side::Lower,
+        BunchKaufmanRegularization::default(),
+        Parallelism::None,
+        PodStack::new(&mut buffer),
+    );
+    let b = multiply(m, &vec![1.0; m.n]);
+    let mut x = faer::Mat::<f64>::from_fn(m.n, 1, |i, _| b[i]);
+    let req = symbolic
+        .solve_in_place_req::<f64>(1)
+        .map_err(|e| format!("{e:?}"))?;
+    let mut solve_buffer = GlobalPodBuffer::new(req);
+    f.solve_in_place_with_conj(
+        faer::Conj::No,
+        x.as_mut(),
+        Parallelism::None,
+        PodStack::new(&mut solve_buffer),
+    );
+    let xs: Vec<f64> = (0..m.n).map(|i| x.read(i, 0)).collect();
+    let error = backward_error(m, &xs, &b);
     Ok(Measured {
         analysis_ms,
         factor_ms: median(&mut times),
         factor_nnz: symbolic.len_values(),
-        inertia: "-".into(),
+        inertia: format!("- (backward error {error:.1e})"),
     })
+}
+
+/// `A x` for the symmetric matrix stored as its lower triangle.
+fn multiply(m: &Lower, x: &[f64]) -> Vec<f64> {
+    let mut y = vec![0.0; m.n];
+    for ((&r, &c), &v) in m.rows.iter().zip(&m.cols).zip(&m.vals) {
+        y[r] += v * x[c];
+        if r != c {
+            y[c] += v * x[r];
+        }
+    }
+    y
+}
+
+/// `‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞)`, infinite when `x` is not finite.
+fn backward_error(m: &Lower, x: &[f64], b: &[f64]) -> f64 {
+    if x.iter().any(|v| !v.is_finite()) {
+        return f64::INFINITY;
+    }
+    let ax = multiply(m, x);
+    let inf = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let mut row_sums = vec![0.0; m.n];
+    for ((&r, &c), &v) in m.rows.iter().zip(&m.cols).zip(&m.vals) {
+        row_sums[r] += v.abs();
+        if r != c {
+            row_sums[c] += v.abs();
+        }
+    }
+    let residual: Vec<f64> = ax.iter().zip(b).map(|(a, b)| a - b).collect();
+    inf(&residual) / (inf(&row_sums) * inf(x) + inf(b))
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -262,7 +341,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, crate::CliError> {
         .into());
     }
     println!(
-        "| matrix | order | entries | solver, ordering | analysis ms | factorisation ms (median of {}) | factor entries | inertia |",
+        "| matrix | order | entries | solver, ordering | analysis ms | factorisation ms (median of {}) | factor entries | inertia (and backward error of A x = A·1) |",
         args.repeats
     );
     println!("|---|---:|---:|---|---:|---:|---:|---|");

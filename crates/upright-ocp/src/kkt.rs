@@ -15,8 +15,9 @@
 //! inertia perturbation (δ = 0, the first matrix each iteration tries). Fixed
 //! variables (x_l = x_u) are left out, as the solvers leave them out. The solver's own
 //! slacks and their multipliers are not exposed, so `s` is `g(x)` moved inside its bounds
-//! and `v` is `|λ|` on the side of the nearer bound (at least 1e-8 on each side): the
-//! structure is exactly the solver's, the values its iterate's but for the slacks.
+//! and `v` is `|λ|` on the side of the nearer bound (at least 1e-8 on each side), the
+//! bounds relaxed as the solver relaxes them: the structure is exactly the solver's, the
+//! values its iterate's but for the slacks' block.
 //! Rows and columns come in the NLP's order (variables, then slacks, then constraints).
 //!
 //! [`write_matrix_market`] writes the lower triangle in Matrix Market's coordinate format
@@ -67,20 +68,38 @@ const FLOOR: f64 = 1e-8;
 /// row `r` times `rows[r]` (IPOPT's and ripopt's gradient-based scaling). The matrix is
 /// then the scaled problem's, the one the solver factorises, and the multipliers given to
 /// [`assemble`] are the scaled problem's.
+/// Before scaling, every finite bound of a variable or an inequality row is moved outward
+/// by `min(bound_relax · max(1, |b|), bound_relax_cap)` (IPOPT's and ripopt's
+/// `bound_relax_factor`, capped by the constraint tolerance), which sets the distances
+/// in `Σ`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scaling {
     /// Factor of the objective.
     pub objective: f64,
     /// Factor of each constraint row.
     pub rows: Vec<f64>,
+    /// Relative outward move of the finite bounds (ripopt: 1e-8).
+    pub bound_relax: f64,
+    /// Largest outward move (ripopt: the constraint tolerance).
+    pub bound_relax_cap: f64,
 }
 
 impl Scaling {
-    /// No scaling of a problem with `m` constraints.
+    /// No scaling and no relaxation, for a problem with `m` constraints.
     pub fn none(m: usize) -> Self {
         Self {
             objective: 1.0,
             rows: vec![1.0; m],
+            bound_relax: 0.0,
+            bound_relax_cap: 0.0,
+        }
+    }
+
+    /// `b` moved outward (`sign` -1 for a lower bound, +1 for an upper one).
+    fn relaxed(&self, b: f64, sign: f64) -> f64 {
+        match b.is_finite() {
+            true => b + sign * (self.bound_relax * b.abs().max(1.0)).min(self.bound_relax_cap),
+            false => b,
         }
     }
 }
@@ -113,10 +132,6 @@ pub fn assemble(
     if !nlp.constraints(x, &mut g) {
         return None;
     }
-    // The scaled rows: values and bounds times their factors.
-    for r in 0..m {
-        (g[r], gl[r], gu[r]) = (g[r] * sr[r], gl[r] * sr[r], gu[r] * sr[r]);
-    }
     // Free variables keep their order; fixed ones have no row.
     let mut column = vec![usize::MAX; n];
     let mut free = 0;
@@ -127,6 +142,20 @@ pub fn assemble(
         }
     }
     let inequality: Vec<bool> = (0..m).map(|r| gl[r] != gu[r]).collect();
+    let crossed = |l: f64, u: f64| l > u || l.is_nan() || u.is_nan();
+    if (0..n).any(|i| crossed(xl[i], xu[i])) || (0..m).any(|r| crossed(gl[r], gu[r])) {
+        return None;
+    }
+    for i in (0..n).filter(|&i| column[i] != usize::MAX) {
+        (xl[i], xu[i]) = (scaling.relaxed(xl[i], -1.0), scaling.relaxed(xu[i], 1.0));
+    }
+    for r in (0..m).filter(|&r| inequality[r]) {
+        (gl[r], gu[r]) = (scaling.relaxed(gl[r], -1.0), scaling.relaxed(gu[r], 1.0));
+    }
+    // The scaled rows: values and bounds times their factors.
+    for r in 0..m {
+        (g[r], gl[r], gu[r]) = (g[r] * sr[r], gl[r] * sr[r], gu[r] * sr[r]);
+    }
     let slacks = inequality.iter().filter(|&&b| b).count();
     let (mut slack_of, mut row_of) = (vec![usize::MAX; m], vec![0; m]);
     let (mut s_next, mut row_next) = (free, free + slacks);
@@ -363,6 +392,8 @@ mod tests {
         let scaled = Scaling {
             objective: 0.5,
             rows: vec![1.0, 0.1],
+            bound_relax: 0.0,
+            bound_relax_cap: 0.0,
         };
         let k = assemble(
             &Small,
@@ -381,6 +412,23 @@ mod tests {
         // The slack of the scaled row: 0.0125 from its lower bound 0, 0.1875 from 0.2.
         let s = at_k(2, 2).unwrap();
         assert!((s - (0.7 / 0.0125 + 1e-8 / 0.1875)).abs() < 1e-9, "{s}");
+        // Bounds relaxed outward by min(0.1 max(1, |b|), 0.05) before scaling: x0 >= -0.05.
+        let relaxed = Scaling {
+            bound_relax: 0.1,
+            bound_relax_cap: 0.05,
+            ..Scaling::none(2)
+        };
+        let r = assemble(
+            &Small,
+            &x,
+            &[0.3, -0.7],
+            &[2.0, 0.0, 0.0],
+            &[0.0, 5.0, 0.0],
+            &relaxed,
+        )
+        .unwrap();
+        let d = r.entries.iter().find(|e| e.0 == 0 && e.1 == 0).unwrap().2;
+        assert!((d - (2.0 + 2.0 / 0.55)).abs() < 1e-12, "{d}");
     }
 
     #[test]

@@ -71,6 +71,23 @@ fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
     let text = std::fs::read_to_string(dir.join("kkt_0003.mtx")).unwrap();
     let size = text.lines().find(|l| !l.starts_with('%')).unwrap();
     assert_eq!(size, format!("{0} {0} {1}", d.order, d.entries));
+    // Every entry in the lower triangle, finite; the Jacobian's -1 of each slack present.
+    let entries: Vec<(usize, usize, f64)> = text
+        .lines()
+        .filter(|l| !l.starts_with('%'))
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(' ').collect();
+            (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2].parse().unwrap())
+        })
+        .collect();
+    assert_eq!(entries.len(), d.entries);
+    assert!(entries.iter().all(|&(r, c, v)| r >= c && r <= d.order && v.is_finite()));
+    let slack_links = entries
+        .iter()
+        .filter(|&&(r, c, v)| v == -1.0 && c > free && c <= free + slacks && r > free + slacks)
+        .count();
+    assert_eq!(slack_links, slacks);
     let _ = std::fs::remove_dir_all(&dir);
 
     let none = SolverSettings {

@@ -7,7 +7,7 @@ mod ripopt_kkt;
 
 use crate::error::OcpError;
 use crate::nlp::{Iteration, Nlp, NlpOutcome, NlpStart};
-use crate::settings::{Backend, SolverSettings};
+use crate::settings::{Backend, HessianMode, SolverSettings};
 
 /// A per-iteration callback; returning `false` stops the solve.
 pub type Progress<'a> = &'a mut dyn FnMut(&Iteration) -> bool;
@@ -37,6 +37,13 @@ pub fn solve_nlp(
         go && !crate::stop::stop_requested()
     };
     let progress: Option<Progress<'_>> = Some(&mut checked);
+    if settings.kkt_dump.is_some() && settings.hessian == HessianMode::LimitedMemory {
+        return Err(OcpError::InvalidSetting {
+            name: "kkt_dump",
+            value: "set, with a limited-memory Hessian".into(),
+            accepted: "the exact Hessian (the dump assembles the exact one, which L-BFGS does not factorise)",
+        });
+    }
     if settings.backend == Backend::Ipopt && settings.kkt_dump.is_some() {
         return Err(OcpError::InvalidSetting {
             name: "kkt_dump",

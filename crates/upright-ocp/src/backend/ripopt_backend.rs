@@ -178,7 +178,7 @@ pub(super) fn solve(
     let mut dumper = settings
         .kkt_dump
         .as_ref()
-        .map(|d| Dumper::new(nlp, d, &start.x));
+        .map(|d| Dumper::new(nlp, d, &start.x, settings.constraint_tolerance));
     let result = match (progress, dumper.as_mut()) {
         (Some(p), Some(d)) => {
             let mut both = |it: &Iteration| {

@@ -1,7 +1,8 @@
 //! The KKT matrices of a ripopt solve (`SolverSettings::kkt_dump`): at the requested
 //! iterations, the iterate ripopt shows its callback is mapped back onto the NLP (fixed
-//! variables restored, the gradient-based scaling reproduced and checked) and handed to
-//! [`crate::kkt`].
+//! variables restored, the gradient-based scaling reproduced, rows corrected where the
+//! iterate's constraint values show another factor, and the whole checked against the
+//! iterate's Lagrangian gradient) and handed to [`crate::kkt`].
 
 use crate::kkt::{self, KktDump};
 use crate::nlp::Nlp;
@@ -24,13 +25,24 @@ pub(super) struct Dumper<'a> {
 const SCALING_MAX_GRADIENT: f64 = 100.0;
 /// The smallest scale factor.
 const SCALING_MIN_VALUE: f64 = 1e-8;
+/// ripopt's (and IPOPT's) default relative relaxation of the bounds.
+const BOUND_RELAX_FACTOR: f64 = 1e-8;
 
 impl<'a> Dumper<'a> {
-    pub(super) fn new(nlp: &'a dyn Nlp, dump: &'a KktDump, x0: &[f64]) -> Self {
+    /// `constraint_tolerance` caps ripopt's relaxation of the bounds.
+    pub(super) fn new(
+        nlp: &'a dyn Nlp,
+        dump: &'a KktDump,
+        x0: &[f64],
+        constraint_tolerance: f64,
+    ) -> Self {
+        let mut scaling = Self::scaling_at(nlp, x0);
+        scaling.bound_relax = BOUND_RELAX_FACTOR;
+        scaling.bound_relax_cap = constraint_tolerance;
         Self {
             nlp,
             dump,
-            scaling: Self::scaling_at(nlp, x0),
+            scaling,
             free: {
                 let n = nlp.num_variables();
                 let (mut lo, mut up) = (vec![0.0; n], vec![0.0; n]);
@@ -77,6 +89,8 @@ impl<'a> Dumper<'a> {
         kkt::Scaling {
             objective,
             rows: largest.into_iter().map(factor).collect(),
+            bound_relax: 0.0,
+            bound_relax_cap: 0.0,
         }
     }
 
@@ -107,9 +121,11 @@ impl<'a> Dumper<'a> {
         if lambda.len() != sizes.2 || (x.len() != sizes.0 && x.len() != sizes.1) {
             return;
         }
-        let Some((x, z_l, z_u)) = self
-            .full(x, z_l, z_u, &lambda, &g)
-            .filter(|(x, z_l, z_u)| self.objective_scaling_holds(x, &lambda, z_l, z_u, &grad_lag))
+        let Some((x, z_l, z_u, scaling)) =
+            self.full(x, z_l, z_u, &lambda, &g)
+                .filter(|(x, z_l, z_u, s)| {
+                    self.objective_scaling_holds(s, x, &lambda, z_l, z_u, &grad_lag)
+                })
         else {
             self.failed.push(format!(
                 "iteration {iteration}: ripopt's iterate could not be mapped onto the NLP \
@@ -117,6 +133,7 @@ impl<'a> Dumper<'a> {
             ));
             return;
         };
+        self.scaling = scaling;
         match kkt::assemble(self.nlp, &x, &lambda, &z_l, &z_u, &self.scaling) {
             Some(k) => match kkt::write_matrix_market(&k, &self.dump.dir, iteration) {
                 Ok(_) => self.written.push(iteration),
@@ -128,64 +145,62 @@ impl<'a> Dumper<'a> {
         }
     }
 
-    /// The NLP's variables and bound multipliers from ripopt's iterate: as they are, or,
-    /// after ripopt's preprocessing removed the fixed variables, with those put back (at
-    /// their value, multipliers zero); the constraint values, scaled as ripopt scales them,
-    /// checked against the iterate's (which checks the scaling too).
-    /// `None` for anything else (a restoration phase's iterate, removed rows).
+    /// The NLP's variables and bound multipliers from ripopt's iterate (as they are, or,
+    /// after ripopt's preprocessing removed the fixed variables, with those put back at
+    /// their value, multipliers zero), and the scaling that iterate shows: the start's
+    /// rule, with each row whose scaled value disagrees with the iterate's taking the
+    /// factor the values show (ripopt scales at its own, bound-pushed start). Rows at zero
+    /// keep the rule's factor; the Lagrangian's gradient checks them all afterwards
+    /// ([`Self::objective_scaling_holds`]). `None` for removed rows or a factor outside
+    /// (0, 1].
     #[allow(clippy::type_complexity)]
     fn full(
-        &mut self,
+        &self,
         x: Vec<f64>,
         z_l: Vec<f64>,
         z_u: Vec<f64>,
         lambda: &[f64],
         g: &[f64],
-    ) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    ) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>, kkt::Scaling)> {
         let (n, m) = (self.nlp.num_variables(), self.nlp.num_constraints());
         if lambda.len() != m || g.len() != m || z_l.len() != x.len() || z_u.len() != x.len() {
             return None;
         }
-        if x.len() == n {
-            return Some((x, z_l, z_u));
-        }
-        let (mut lo, mut up) = (vec![0.0; n], vec![0.0; n]);
-        self.nlp.variable_bounds(&mut lo, &mut up);
-        let free: Vec<usize> = (0..n).filter(|&i| lo[i] != up[i]).collect();
-        if free.len() != x.len() {
-            return None;
-        }
-        let (mut fx, mut fl, mut fu) = (lo.clone(), vec![0.0; n], vec![0.0; n]);
-        for (k, &i) in free.iter().enumerate() {
-            (fx[i], fl[i], fu[i]) = (x[k], z_l[k], z_u[k]);
-        }
+        let (fx, fl, fu) = if x.len() == n {
+            (x, z_l, z_u)
+        } else {
+            let (mut lo, mut up) = (vec![0.0; n], vec![0.0; n]);
+            self.nlp.variable_bounds(&mut lo, &mut up);
+            let free: Vec<usize> = (0..n).filter(|&i| lo[i] != up[i]).collect();
+            if free.len() != x.len() {
+                return None;
+            }
+            let (mut fx, mut fl, mut fu) = (lo, vec![0.0; n], vec![0.0; n]);
+            for (k, &i) in free.iter().enumerate() {
+                (fx[i], fl[i], fu[i]) = (x[k], z_l[k], z_u[k]);
+            }
+            (fx, fl, fu)
+        };
         let mut ours = vec![0.0; m];
         if !self.nlp.constraints(&fx, &mut ours) {
             return None;
         }
-        // A row whose scaled value disagrees takes the factor its values show (ripopt
-        // scales at its own, bound-pushed, start); rows at zero keep the rule's, and the
-        // Lagrangian's gradient checks every factor afterwards.
-        for (r, (a, b)) in ours.iter().zip(g).enumerate() {
-            let s = &mut self.scaling.rows[r];
+        let mut scaling = self.scaling.clone();
+        for ((s, a), b) in scaling.rows.iter_mut().zip(&ours).zip(g) {
             if (a * *s - b).abs() > 1e-8 * (1.0 + b.abs()) && a.abs() > 1e-6 {
                 *s = b / a;
             }
         }
-        let same = ours
-            .iter()
-            .zip(&self.scaling.rows)
-            .zip(g)
-            .all(|((a, s), b)| (a * s - b).abs() <= 1e-8 * (1.0 + b.abs()))
-            && self.scaling.rows.iter().all(|s| *s > 0.0 && *s <= 1.0);
-        same.then_some((fx, fl, fu))
+        let plausible = scaling.rows.iter().all(|s| *s > 0.0 && *s <= 1.0);
+        plausible.then_some((fx, fl, fu, scaling))
     }
 
-    /// Whether the objective's scaling is ripopt's: the gradient of the scaled Lagrangian,
+    /// Whether `scaling` is ripopt's: the gradient of the scaled Lagrangian,
     /// `s_f ∇f + Jᵀ(s_r λ) − z_l + z_u`, recomputed over the free variables, equals the one
-    /// ripopt shows.
+    /// ripopt shows (which tests the objective's factor and every row with λ ≠ 0).
     fn objective_scaling_holds(
         &self,
+        scaling: &kkt::Scaling,
         x: &[f64],
         lambda: &[f64],
         z_l: &[f64],
@@ -199,14 +214,14 @@ impl<'a> Dumper<'a> {
         if !self.nlp.gradient(x, &mut grad) {
             return false;
         }
-        let mut ours: Vec<f64> = grad.iter().map(|g| g * self.scaling.objective).collect();
+        let mut ours: Vec<f64> = grad.iter().map(|g| g * scaling.objective).collect();
         let (rows, cols) = self.nlp.jacobian_structure();
         let mut vals = vec![0.0; rows.len()];
         if !self.nlp.jacobian_values(x, &mut vals) {
             return false;
         }
         for ((&r, &c), v) in rows.iter().zip(cols).zip(&vals) {
-            ours[c] += v * self.scaling.rows[r] * lambda[r];
+            ours[c] += v * scaling.rows[r] * lambda[r];
         }
         let free: Vec<f64> = (0..n)
             .filter(|&i| lo[i] != up[i])

@@ -212,8 +212,18 @@ fn prepare_with(
         }
     };
     let settings = study.solver.settings();
+    // KKT matrices are written for the prediction's solve only, not the static postures'.
+    let static_settings = upright_ocp::SolverSettings {
+        kkt_dump: None,
+        ..settings.clone()
+    };
     let statics = formulation
-        .statics(&q_start, &q_end, requests.static_tendon_forces, &settings)
+        .statics(
+            &q_start,
+            &q_end,
+            requests.static_tendon_forces,
+            &static_settings,
+        )
         .map_err(|e| format!("{file}: {e}"))?;
     let task = Task {
         duration: (dmin, dmax),
