@@ -82,6 +82,18 @@ pub struct Model {
 }
 
 impl Model {
+    /// OpenSim's path of coordinate `c` (an index into [`Model::coordinates`]):
+    /// `/jointset/<joint>/<coordinate>`, the stem of its state names (`.../value`,
+    /// `.../speed`) in `.sto` files.
+    pub fn coordinate_path(&self, c: usize) -> String {
+        let coord = &self.coordinates[c];
+        let joint = self
+            .joints
+            .get(coord.joint)
+            .map_or("?", |j| j.name.as_str());
+        format!("/jointset/{joint}/{}", coord.name)
+    }
+
     /// Number of generalised coordinates.
     pub fn ndof(&self) -> usize {
         self.dofs.len()

@@ -78,11 +78,17 @@ fn a_solve_writes_the_kkt_matrices_it_was_asked_for_and_solves_the_same() {
         .skip(1)
         .map(|l| {
             let f: Vec<&str> = l.split(' ').collect();
-            (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2].parse().unwrap())
+            (
+                f[0].parse().unwrap(),
+                f[1].parse().unwrap(),
+                f[2].parse().unwrap(),
+            )
         })
         .collect();
     assert_eq!(entries.len(), d.entries);
-    assert!(entries.iter().all(|&(r, c, v)| r >= c && r <= d.order && v.is_finite()));
+    assert!(entries
+        .iter()
+        .all(|&(r, c, v)| r >= c && r <= d.order && v.is_finite()));
     let slack_links = entries
         .iter()
         .filter(|&&(r, c, v)| v == -1.0 && c > free && c <= free + slacks && r > free + slacks)

@@ -8,7 +8,6 @@ use upright_analysis::MotionWindow;
 use upright_model::coordinate::MotionType;
 use upright_model::{read_file, Model, ReadOptions};
 use upright_ocp::Trajectory;
-use upright_study::output::layout::coordinate_path;
 use upright_study::output::{Block, ContactGroups, MocoTable, Side, Summary};
 
 /// One result folder, loaded.
@@ -145,7 +144,7 @@ pub fn coordinates_of(path: &Path, model: &Model) -> Result<Trajectory, String> 
     let mut value = Vec::new();
     let mut speed = Vec::new();
     for &c in model.dofs() {
-        let name = coordinate_path(model, c);
+        let name = model.coordinate_path(c);
         let Some(v) = table.column(Block::States, &format!("{name}/value")) else {
             return Err(format!(
                 "{}: no state `{name}/value` of model {}; its states are: {}",

@@ -21,12 +21,6 @@ pub struct Trajectory {
     pub contact_forces: Vec<Vec<[f64; 3]>>,
 }
 
-/// OpenSim's state path of coordinate `c`: `/jointset/<joint>/<coordinate>`.
-pub fn coordinate_path(model: &Model, c: usize) -> String {
-    let co = &model.coordinates[c];
-    format!("/jointset/{}/{}", model.joints[co.joint].name, co.name)
-}
-
 impl Trajectory {
     /// Add a sample.
     pub fn push(&mut self, t: f64, q: Vec<f64>, u: Vec<f64>, forces: Vec<[f64; 3]>) {
@@ -41,9 +35,9 @@ impl Trajectory {
     pub fn states_table<'a>(&self, model: &Model, name: &'a str) -> StoTable<'a> {
         let nc = model.coordinates.len();
         let mut labels: Vec<String> = (0..nc)
-            .map(|c| format!("{}/value", coordinate_path(model, c)))
+            .map(|c| format!("{}/value", model.coordinate_path(c)))
             .collect();
-        labels.extend((0..nc).map(|c| format!("{}/speed", coordinate_path(model, c))));
+        labels.extend((0..nc).map(|c| format!("{}/speed", model.coordinate_path(c))));
         let rows = self
             .times
             .iter()

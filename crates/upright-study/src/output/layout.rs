@@ -34,16 +34,6 @@ pub struct MocoLayout {
     dependent: Vec<(usize, String)>,
 }
 
-/// The full path of coordinate `c` of `model`: `/jointset/<joint>/<coordinate>`.
-pub fn coordinate_path(model: &Model, c: usize) -> String {
-    let coord = &model.coordinates[c];
-    let joint = model
-        .joints
-        .get(coord.joint)
-        .map_or("?", |j| j.name.as_str());
-    format!("/jointset/{joint}/{}", coord.name)
-}
-
 impl MocoLayout {
     /// The layout of [`crate::torque_driven::TorqueDriven`] on `model`, with the static
     /// parameters called `parameter_names` (in the trajectory's order).
@@ -51,13 +41,13 @@ impl MocoLayout {
         let paths: Vec<String> = model
             .dofs()
             .iter()
-            .map(|&c| coordinate_path(model, c))
+            .map(|&c| model.coordinate_path(c))
             .collect();
         let mut states: Vec<String> = paths.iter().map(|p| format!("{p}/value")).collect();
         states.extend(paths.iter().map(|p| format!("{p}/speed")));
         let dependent = (0..model.coordinates.len())
             .filter(|c| !model.dofs().contains(c))
-            .map(|c| (c, coordinate_path(model, c)))
+            .map(|c| (c, model.coordinate_path(c)))
             .collect();
         Self {
             model: model.name.clone(),
@@ -363,7 +353,7 @@ mod tests {
             .derivatives()
             .contains(&"/jointset/knee_l/knee_angle_l/accel".to_string()));
         // The state order is the model's generalised coordinates.
-        let first = format!("{}/value", coordinate_path(&m, m.dofs()[0]));
+        let first = format!("{}/value", m.coordinate_path(m.dofs()[0]));
         assert_eq!(l.states()[0], first);
     }
 
@@ -402,7 +392,7 @@ mod tests {
         assert_eq!(table.block(Block::States).len(), 2 * m.coordinates.len());
         assert_eq!(table.block(Block::Derivatives).len(), m.ndof() + extra);
         let cp = &m.couplers[0];
-        let dep = coordinate_path(&m, cp.dependent);
+        let dep = m.coordinate_path(cp.dependent);
         let j = table
             .column(Block::States, &format!("{dep}/value"))
             .unwrap();

@@ -15,7 +15,7 @@
 //! coupled coordinates follow their independent ones exactly, so their speeds need no
 //! correction.
 
-use super::layout::{coordinate_path, MocoLayout};
+use super::layout::MocoLayout;
 use super::sto::{Block, MocoTable};
 use std::fmt::Write as _;
 use upright_model::dynamics::{coupler_multipliers, expand, inverse_dynamics, ForceSet};
@@ -36,7 +36,7 @@ pub fn sto_table(f: &MuscleDriven, traj: &Trajectory, metadata: &[(String, Strin
     let layout = MocoLayout::muscle_driven(m, f.compliant());
     let dependent: Vec<(usize, String)> = (0..m.coordinates.len())
         .filter(|c| !m.dofs().contains(c))
-        .map(|c| (c, coordinate_path(m, c)))
+        .map(|c| (c, m.coordinate_path(c)))
         .collect();
     let mut states = layout.states().to_vec();
     states.extend(dependent.iter().map(|(_, p)| format!("{p}/value")));
