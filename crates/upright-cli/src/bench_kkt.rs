@@ -276,10 +276,12 @@ fn faer_bk(m: &Lower, order: Option<&[usize]>, repeats: u32) -> Result<Measured,
     })
 }
 
-/// `A x` for the symmetric matrix stored as its lower triangle.
-fn multiply(m: &Lower, x: &[f64]) -> Vec<f64> {
+/// `f(A) x` for the symmetric matrix stored as its lower triangle, `f` applied to every
+/// entry (the identity for `A x`, `abs` with `x = 1` for the row sums of `|A|`).
+fn multiply_with(m: &Lower, x: &[f64], f: impl Fn(f64) -> f64) -> Vec<f64> {
     let mut y = vec![0.0; m.n];
     for ((&r, &c), &v) in m.rows.iter().zip(&m.cols).zip(&m.vals) {
+        let v = f(v);
         y[r] += v * x[c];
         if r != c {
             y[c] += v * x[r];
@@ -288,22 +290,20 @@ fn multiply(m: &Lower, x: &[f64]) -> Vec<f64> {
     y
 }
 
+/// `A x` for the symmetric matrix stored as its lower triangle.
+fn multiply(m: &Lower, x: &[f64]) -> Vec<f64> {
+    multiply_with(m, x, |v| v)
+}
+
 /// `‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞)`, infinite when `x` is not finite.
 fn backward_error(m: &Lower, x: &[f64], b: &[f64]) -> f64 {
     if x.iter().any(|v| !v.is_finite()) {
         return f64::INFINITY;
     }
-    let ax = multiply(m, x);
     let inf = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    let mut row_sums = vec![0.0; m.n];
-    for ((&r, &c), &v) in m.rows.iter().zip(&m.cols).zip(&m.vals) {
-        row_sums[r] += v.abs();
-        if r != c {
-            row_sums[c] += v.abs();
-        }
-    }
-    let residual: Vec<f64> = ax.iter().zip(b).map(|(a, b)| a - b).collect();
-    inf(&residual) / (inf(&row_sums) * inf(x) + inf(b))
+    let residual: Vec<f64> = multiply(m, x).iter().zip(b).map(|(a, b)| a - b).collect();
+    let norm = inf(&multiply_with(m, &vec![1.0; m.n], f64::abs));
+    inf(&residual) / (norm * inf(x) + inf(b))
 }
 
 fn median(v: &mut [f64]) -> f64 {
